@@ -1,6 +1,6 @@
-"""run_cases: order, local spawn pool, the dask Client interface, errors."""
+"""run_cases: order, local spawn pool, the dask Client interface, errors (a real cluster:
+test_dask_cluster.py)."""
 
-import importlib.util
 import math
 import os
 
@@ -47,16 +47,6 @@ def test_a_client_with_gather_is_used_through_gather():
     client = _ClientLike()
     assert run_cases(math.factorial, [3, 4], executor=client) == [6, 24]
     assert client.gathered == 1
-
-
-@pytest.mark.skipif(
-    importlib.util.find_spec("distributed") is None, reason="dask.distributed is not installed"
-)
-def test_dask_client():  # pragma: no cover - runs only where dask.distributed is installed
-    from distributed import Client
-
-    with Client(processes=False, n_workers=1) as client:
-        assert run_cases(math.factorial, [3, 4, 5], executor=client) == [6, 24, 120]
 
 
 def test_a_failing_case_raises_and_bad_worker_count():
