@@ -24,6 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from aeroelastic.errors import ConvergenceError
+from wake.errors import MomentumInflowError
+from wake.inflow import glauert_inflow as momentum_induced_inflow
 
 
 class InflowConvergenceError(ConvergenceError):
@@ -71,19 +73,17 @@ class InflowState:
 def glauert_inflow(
     thrust_coefficient, advance_ratio, disk_angle=0.0, *, tol=1e-13, max_iterations=50
 ):
-    """Total inflow λ of Glauert's momentum theory, solved by Newton's method.
+    """Total inflow λ = μ tan α + λ_i of Glauert's momentum theory.
 
-    λ = μ tan α + C_T / (2 √(μ² + λ²)). The residual f(λ) = λ − μ tan α − C_T/(2√(μ² + λ²))
-    has f' = 1 + C_T λ / (2 (μ² + λ²)^{3/2}) ≥ 1 wherever C_T λ ≥ 0, so Newton from the
-    hover value √(|C_T|/2) (signed as C_T) plus μ tan α converges monotonically there; the steps
-    are limited to half the current |λ| + μ to stay out of the μ = λ = 0 singularity.
+    λ_i is :func:`wake.inflow.glauert_inflow` (Newton's method, signed C_T); this adds the
+    free-stream part and reports a failure as :class:`InflowConvergenceError`.
 
     Parameters
     ----------
     thrust_coefficient, advance_ratio, disk_angle : float
         C_T, μ, α as in :class:`InflowState`.
     tol : float
-        Converged when |Δλ| ≤ tol.
+        Converged when the Newton step |Δλ| ≤ tol.
 
     Returns
     -------
@@ -97,28 +97,16 @@ def glauert_inflow(
         theory has no solution).
     """
     state = InflowState(thrust_coefficient, advance_ratio, disk_angle)
-    ct, mu = state.thrust_coefficient, state.advance_ratio
-    free = mu * np.tan(state.disk_angle)
-    if ct == 0.0:
-        return float(free)
-    lam = free + np.copysign(np.sqrt(abs(ct) / 2.0), ct)
-    history = []
-    for _ in range(max_iterations):
-        root = np.hypot(mu, lam)
-        residual = lam - free - ct / (2.0 * root)
-        history.append(abs(float(residual)))
-        slope = 1.0 + ct * lam / (2.0 * root**3)
-        step = -residual / slope if slope > 0.0 else -residual
-        limit = 0.5 * (abs(lam) + mu)
-        step = float(np.clip(step, -limit, limit))
-        lam += step
-        if abs(step) <= tol:
-            return float(lam)
-    raise InflowConvergenceError(
-        f"Glauert inflow did not converge for C_T={ct}, μ={mu}, α={state.disk_angle}",
-        max_iterations,
-        history,
-    )
+    ct, mu, alpha = state.thrust_coefficient, state.advance_ratio, state.disk_angle
+    try:
+        induced = momentum_induced_inflow(ct, mu, alpha, tol, max_iterations)
+    except MomentumInflowError as exc:
+        raise InflowConvergenceError(
+            f"Glauert inflow did not converge for C_T={ct}, μ={mu}, α={alpha}",
+            exc.iterations,
+            exc.residual_history,
+        ) from exc
+    return float(mu * np.tan(alpha) + induced)
 
 
 def drees_coefficients(advance_ratio, inflow_ratio):

@@ -5,7 +5,14 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from wake import WakeConvergenceError, WakeInputError, WakeSettings, glauert_inflow, solve_wake
+from wake import (
+    MomentumInflowError,
+    WakeConvergenceError,
+    WakeInputError,
+    WakeSettings,
+    glauert_inflow,
+    solve_wake,
+)
 from wake.blade_vortices import span_edges
 from wake.lattice import landgrebe_coefficients, landgrebe_trajectory
 
@@ -240,8 +247,13 @@ def test_glauert_inflow():
     lam = glauert_inflow(0.007, 0.3, 0.1)
     assert lam == pytest.approx(0.007 / (2 * np.hypot(0.3, lam + 0.3 * np.tan(0.1))), rel=1e-12)
     assert glauert_inflow(0.007, 0.9, 0.0) == pytest.approx(0.007 / 1.8, rel=1e-3)
-    with pytest.raises(WakeInputError, match="ct"):
-        glauert_inflow(-0.1, 0.3, 0.0)
+    # negative thrust: the same magnitude, upward (the trim's Newton steps can pass C_T < 0)
+    assert glauert_inflow(-0.005, 0.0, 0.0) == pytest.approx(-0.05, rel=1e-12)
+    with pytest.raises(WakeInputError, match=r"ct = 0\.2"):
+        glauert_inflow(0.2, 0.3, 0.0)
+    with pytest.raises(MomentumInflowError) as info:
+        glauert_inflow(0.007, 0.1, 0.0, max_iterations=1)
+    assert info.value.iterations == 1 and len(info.value.residual_history) == 1
 
 
 @pytest.mark.parametrize(

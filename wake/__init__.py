@@ -10,16 +10,17 @@ Public API
 - :class:`WakeSettings` — validated settings of the free wake.
 - :func:`solve_wake` — relaxed tip-vortex wake and the inflow λ(ψ, r) at the blade, as a Dataset.
 - :func:`glauert_inflow` — uniform momentum-theory inflow.
-- :class:`WakeInputError`, :class:`WakeConvergenceError`.
+- :class:`WakeInputError`, :class:`WakeConvergenceError`, :class:`MomentumInflowError`.
 """
 
 from wake.biot_savart import induced_velocity
-from wake.errors import WakeConvergenceError, WakeInputError
+from wake.errors import MomentumInflowError, WakeConvergenceError, WakeInputError
 from wake.inflow import glauert_inflow
 from wake.settings import WakeSettings
 from wake.solve import solve_wake
 
 __all__ = [
+    "MomentumInflowError",
     "WakeConvergenceError",
     "WakeInputError",
     "WakeSettings",

@@ -67,3 +67,23 @@ class WakeConvergenceError(RuntimeError):
             + (f"; last inflow change {self.inflow_history[-1]:.2e}" if self.inflow_history else "")
             + ")"
         )
+
+
+class MomentumInflowError(RuntimeError):
+    """Glauert's momentum-theory iteration did not converge (no solution, or too few steps).
+
+    Parameters
+    ----------
+    message : str
+        What happened, with C_T, μ and α_d.
+    iterations : int
+        Newton iterations performed.
+    residual_history : sequence of float
+        |Residual| of the momentum equation after each iteration (units of ΩR), oldest first.
+    """
+
+    def __init__(self, message, iterations, residual_history):
+        self.iterations = int(iterations)
+        self.residual_history = [float(r) for r in residual_history]
+        tail = ", ".join(f"{r:.3e}" for r in self.residual_history[-5:])
+        super().__init__(f"{message} (after {self.iterations} iterations; last residuals: {tail})")

@@ -9,7 +9,7 @@ above, V∞ = (μ, 0, −μ tan α_d) ΩR, with μ = V cos α_d/ΩR the advance 
 
 import numpy as np
 
-from wake.errors import WakeConvergenceError, check_range
+from wake.errors import MomentumInflowError, check_range
 
 
 def free_stream(mu, alpha_disk):
@@ -18,41 +18,59 @@ def free_stream(mu, alpha_disk):
 
 
 def glauert_inflow(ct, mu, alpha_disk, tolerance=1e-13, max_iterations=50):
-    """Uniform induced inflow of Glauert's momentum theory.
+    """Uniform induced inflow of Glauert's momentum theory (the one solver of the project).
 
-    Solves λ_i = C_T / (2 √(μ² + λ²)), λ = λ_i + μ tan α_d, by Newton iterations (hover:
-    λ_i = √(C_T/2)).
+    Solves λ_i = C_T / (2 √(μ² + λ²)), λ = λ_i + μ tan α_d, by Newton's method. The residual
+    f(λ_i) has f' = 1 + C_T λ / (2 (μ² + λ²)^{3/2}) ≥ 1 wherever C_T λ ≥ 0, so Newton from the
+    hover value √(|C_T|/2) (signed as C_T) converges monotonically there; the steps are limited
+    to half of |λ| + μ to stay out of the μ = λ = 0 singularity.
 
     Parameters
     ----------
     ct : float
-        Thrust coefficient, [0, 0.05].
+        Thrust coefficient, positive up, [-0.1, 0.1] (negative: the induced flow is upward).
     mu : float
         Advance ratio, [0, 1].
     alpha_disk : float
-        Disk angle, rad, positive nose-down (forward tilt).
+        Disk angle, rad, positive nose-down (forward tilt), (-π/2, π/2).
+    tolerance : float
+        Converged when the Newton step |Δλ_i| ≤ tolerance.
 
     Returns
     -------
     float
         λ_i, positive down.
+
+    Raises
+    ------
+    MomentumInflowError
+        With the residual history (e.g. deep in the vortex-ring state, where momentum theory
+        has no solution).
     """
-    check_range("ct", ct, 0.0, 0.05)
+    check_range("ct", ct, -0.1, 0.1)
     check_range("mu", mu, 0.0, 1.0)
+    check_range("alpha_disk", alpha_disk, -np.pi / 2, np.pi / 2, low_open=True, high_open=True)
+    if ct == 0.0:
+        return 0.0
     through = mu * np.tan(alpha_disk)  # free-stream part of the inflow
-    lam_i = np.sqrt(ct / 2.0)
+    lam_i = float(np.copysign(np.sqrt(abs(ct) / 2.0), ct))
     history = []
     for _ in range(max_iterations):
         total = lam_i + through
-        root = np.sqrt(mu**2 + total**2)
-        residual = lam_i - ct / (2.0 * root) if root > 0 else lam_i
-        history.append(abs(residual))
-        if abs(residual) < tolerance:
+        root = np.hypot(mu, total)
+        residual = lam_i - ct / (2.0 * root)
+        history.append(abs(float(residual)))
+        slope = 1.0 + ct * total / (2.0 * root**3)
+        step = -residual / slope if slope > 0.0 else -residual
+        limit = 0.5 * (abs(total) + mu)
+        step = float(np.clip(step, -limit, limit))
+        lam_i += step
+        if abs(step) <= tolerance:
             return float(lam_i)
-        slope = 1.0 + ct * total / (2.0 * root**3) if root > 0 else 1.0
-        lam_i = max(lam_i - residual / slope, 0.5 * lam_i)  # keep it positive (thrust up)
-    raise WakeConvergenceError(
-        "Glauert inflow did not converge", max_iterations, history, tolerance
+    raise MomentumInflowError(
+        f"Glauert inflow did not converge for ct = {ct}, mu = {mu}, alpha_disk = {alpha_disk}",
+        max_iterations,
+        history,
     )
 
 
