@@ -18,6 +18,8 @@ import multiprocessing
 import os
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 
+from tqdm.auto import tqdm
+
 
 def available_workers():
     """Worker processes a local pool uses by default: the CPU cores this process may run on."""
@@ -61,7 +63,7 @@ class SerialExecutor(Executor):
         return future
 
 
-def run_cases(function, cases, executor=None, max_workers=None):
+def run_cases(function, cases, executor=None, max_workers=None, progress=None):
     """Evaluate ``function(case)`` for every case, in parallel, results in the order of cases.
 
     Parameters
@@ -77,6 +79,8 @@ def run_cases(function, cases, executor=None, max_workers=None):
     max_workers : int, optional
         Workers of the default local pool (default :func:`available_workers`); ignored when an
         executor is given.
+    progress : str, optional
+        Label of a progress bar over the cases, advanced as each one finishes (default: none).
 
     Returns
     -------
@@ -84,18 +88,29 @@ def run_cases(function, cases, executor=None, max_workers=None):
         ``[function(case) for case in cases]``. The first exception raised by a case propagates.
     """
     cases = list(cases)
-    if executor is not None:
-        return _run_on(executor, function, cases)
-    workers = min(available_workers() if max_workers is None else max_workers, len(cases))
-    if workers <= 1:
-        return [function(case) for case in cases]
-    with local_pool(workers) as pool:
-        return _run_on(pool, function, cases)
+    with tqdm(total=len(cases), desc=progress, disable=progress is None, leave=False) as bar:
+        if executor is not None:
+            return _run_on(executor, function, cases, bar)
+        workers = min(available_workers() if max_workers is None else max_workers, len(cases))
+        if workers <= 1:  # here, stopping at the first case that raises
+            return [_advance(bar, function(case)) for case in cases]
+        with local_pool(workers) as pool:
+            return _run_on(pool, function, cases, bar)
 
 
-def _run_on(executor, function, cases):
-    """Submit every case, then collect the results in order (dask Client or concurrent futures)."""
-    futures = [executor.submit(function, case) for case in cases]
+def _advance(bar, result):
+    bar.update()
+    return result
+
+
+def _run_on(executor, function, cases, bar):
+    """Submit every case, then collect the results in order (dask Client or concurrent futures);
+    ``bar`` advances as each case finishes (in any order)."""
+    futures = []
+    for case in cases:  # a SerialExecutor's future is done at submit: the bar moves case by case
+        future = executor.submit(function, case)
+        future.add_done_callback(lambda _: bar.update())  # dask calls it on its own thread
+        futures.append(future)
     if hasattr(executor, "gather"):  # dask.distributed.Client
         return list(executor.gather(futures))
     return [future.result() for future in futures]

@@ -3,6 +3,7 @@ test_dask_cluster.py)."""
 
 import math
 import os
+from concurrent.futures import Future
 
 import pytest
 
@@ -30,17 +31,20 @@ def test_local_spawn_pool_runs_in_other_processes_in_order():
 
 
 class _ClientLike:
-    """The part of dask.distributed.Client that run_cases uses: submit and gather."""
+    """The part of dask.distributed.Client that run_cases uses: submit, its futures'
+    add_done_callback, and gather."""
 
     def __init__(self):
         self.gathered = 0
 
     def submit(self, function, case):
-        return ("future", function(case))
+        future = Future()
+        future.set_result(function(case))
+        return future
 
     def gather(self, futures):
         self.gathered += 1
-        return [value for _, value in futures]
+        return [future.result() for future in futures]
 
 
 def test_a_client_with_gather_is_used_through_gather():
@@ -54,3 +58,37 @@ def test_a_failing_case_raises_and_bad_worker_count():
         run_cases(math.factorial, [2, -1], executor=SerialExecutor())
     with pytest.raises(ValueError, match="max_workers = 0"):
         local_pool(0)
+
+
+_BARS = []
+
+
+class _RecordingBar:
+    """Stands in for tqdm: records its label, whether it is shown and each update."""
+
+    def __init__(self, total, desc, disable, leave):
+        self.total, self.desc, self.disable, self.n = total, desc, disable, 0
+        _BARS.append(self)
+
+    def update(self, n=1):
+        self.n += n
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+@pytest.mark.parametrize("executor", [None, "serial", "pool", "client"])
+def test_progress_bar_counts_every_finished_case(executor, monkeypatch):
+    monkeypatch.setattr("aeroelastic.executor.tqdm", _RecordingBar)
+    _BARS.clear()
+    chosen = {"serial": SerialExecutor(), "client": _ClientLike(), "pool": local_pool(2)}
+    run_cases(math.factorial, range(5), chosen.get(executor), 1, progress="cases")
+    if executor == "pool":
+        chosen["pool"].shutdown()  # its callbacks have run: result() returned after them
+    (bar,) = _BARS
+    assert (bar.desc, bar.disable, bar.total, bar.n) == ("cases", False, 5, 5)
+    run_cases(math.factorial, range(2), SerialExecutor())  # no label: a disabled bar
+    assert _BARS[-1].disable

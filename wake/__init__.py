@@ -13,11 +13,22 @@ Public API
 - :class:`WakeInputError`, :class:`WakeConvergenceError`, :class:`MomentumInflowError`.
 """
 
-from wake.biot_savart import induced_velocity
+import importlib
+
 from wake.errors import MomentumInflowError, WakeConvergenceError, WakeInputError
 from wake.inflow import glauert_inflow
 from wake.settings import WakeSettings
-from wake.solve import solve_wake
+
+# The Taichi-backed parts load on first use (PEP 562), so that the momentum inflow, the settings
+# and the errors import without Taichi (whose import takes about a second and prints a banner).
+_LAZY = {"induced_velocity": "wake.biot_savart", "solve_wake": "wake.solve"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'wake' has no attribute {name!r}")
+
 
 __all__ = [
     "MomentumInflowError",

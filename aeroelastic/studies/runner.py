@@ -205,7 +205,9 @@ def run_study(study, cases, results_dir=None, executor=None, max_workers=None):
         computed = [_compute_and_store(_Task(cases[todo[0]], paths[todo[0]], inner))]
     else:
         tasks = [_Task(cases[i], paths[i], SerialExecutor()) for i in todo]
-        computed = run_cases(_compute_and_store, tasks, executor=executor, max_workers=max_workers)
+        computed = run_cases(
+            _compute_and_store, tasks, executor, max_workers, progress=f"{study} cases"
+        )
     for i, ds in zip(todo, computed, strict=True):
         results[i] = ds if paths[i] is None else read_dataset(paths[i])
     return results
