@@ -32,13 +32,15 @@ from IPython.display import display
 from aeroelastic.reproduce import STUDIES"""
 
 INFLOW_CAVEAT = (
-    "The paper's Sec. IV.C uses its free-vortex wake. While our free-wake trim does not yet "
-    'converge reliably, the quick runs use `INFLOW = "drees"`, and every output says so '
-    '("Drees inflow stand-in for the paper\'s free wake"). Sec. IV.B of the paper itself '
-    "notes that Drees inflow underpredicts the vibration, so the stand-in's baseline loads, "
-    "and hence the optimum that balances them, differ from the paper's. With "
-    '`INFLOW = "free-wake"` a case that does not converge raises its error; no other model '
-    "is substituted."
+    "The paper's Sec. IV.C uses its free-vortex wake, and so does `INFLOW = \"free-wake\"` "
+    "(minutes per case at the paper's resolution; `rotorvib reproduce --out DIR` leaves its "
+    "finished cases in `DIR/cases`, and `RESULTS_DIR` pointed there loads them instead of "
+    "computing). CI runs these notebooks quick with the Drees stand-in, and every output says "
+    "which model it used. Sec. IV.B of the paper notes that Drees inflow underpredicts the "
+    "vibration, so the stand-in's baseline loads, and the optimum that balances them, differ "
+    "from the paper's; where our free-wake results differ from the paper's, and the likely "
+    "reasons, is recorded in `docs/validation.md` (Studies). A case that does not converge "
+    "raises its error; no other model is substituted."
 )
 
 
