@@ -48,12 +48,23 @@ class CouplingSettings:
         gain of about −0.9 for short spanwise wavelengths (estimated from the inflow change
         of a 2 % random Γ perturbation), for which ω = 1 oscillates (measured: the wake
         relaxation fails by the third outer iteration) and ω = 0.5 damps every mode.
+    stall_ratio : float
+        Adaptive under-relaxation: when the inflow change is still above this fraction of
+        the change two outer iterations before (a two-iteration cycle or no progress, where
+        a converging iteration contracts to about 0.65² ≈ 0.42), ω is halved, down to
+        ``min_relaxation``, and the test waits two iterations before it can halve again.
+        A halving ω turns a mode of gain g ≈ 1 − 2/ω, the one that cycles at ω, into a
+        contracting one. Allowed (0, 1]; 1 turns it off. Default 0.9.
+    min_relaxation : float
+        The smallest ω the halving goes to. Allowed (0, relaxation]. Default 0.125.
     coarse_dpsi_deg : float
         Grid sequencing: when this is larger than the wake's Δψ, the outer iteration first
         converges (same tolerances) with the wake at this step, then goes on at the wake's own
         step from that inflow map and those controls. Only the start changes: the answer is
-        the fixed point of the fine wake. 0 turns it off. Allowed 0 or (0, 30] dividing 360
-        into a multiple of the blade count. Default 10 (at μ = 0.25, 5° wake: 21 outer
+        the fixed point of the fine wake, so a coarse stage that does not converge in
+        ``max_iterations`` hands its last state to the fine stage (recorded as
+        ``coarse_converged`` False) instead of failing. 0 turns it off. Allowed 0 or (0, 30]
+        dividing 360 into a multiple of the blade count. Default 10 (at μ = 0.25, 5° wake: 21 outer
         iterations at 5° without it).
     """
 
@@ -61,6 +72,8 @@ class CouplingSettings:
     inflow_tolerance: float = 0.01
     controls_tolerance_deg: float = 0.02
     relaxation: float = 0.5
+    stall_ratio: float = 0.9
+    min_relaxation: float = 0.125
     coarse_dpsi_deg: float = 10.0
 
     def __post_init__(self):
@@ -68,6 +81,8 @@ class CouplingSettings:
         _require("inflow_tolerance", self.inflow_tolerance, 0.0, 0.1, lo_open=True)
         _require("controls_tolerance_deg", self.controls_tolerance_deg, 0.0, 5.0, lo_open=True)
         _require("relaxation", self.relaxation, 0.0, 1.0, lo_open=True)
+        _require("stall_ratio", self.stall_ratio, 0.0, 1.0, lo_open=True)
+        _require("min_relaxation", self.min_relaxation, 0.0, self.relaxation, lo_open=True)
         _require("coarse_dpsi_deg", self.coarse_dpsi_deg, 0.0, 30.0)
 
     def as_attrs(self):
@@ -95,15 +110,17 @@ def solve_with_free_wake(problem, coupling=None, progress=False):
     history : dict of list
         Per outer iteration: ``inflow_change`` (RMS over the mean, see the module),
         ``inflow_change_max`` (largest change at one station, ΩR), ``controls_change_deg``,
-        ``wake_iterations``, ``wake_dpsi_deg`` (the stage), ``wake_seconds`` and
+        ``wake_iterations``, ``wake_dpsi_deg`` (the stage), ``relaxation`` (the ω used),
+        ``wake_seconds`` and
         ``trim_seconds`` (wall time of the wake
         relaxation and of the re-trim with its periodic responses); ``start_seconds`` (a
-        float) is the time of the first trim with Drees's inflow.
+        float) is the time of the first trim with Drees's inflow; ``coarse_converged`` (a
+        bool) whether the coarse stage met the tolerances (True without one).
 
     Raises
     ------
     WakeCouplingError
-        When a stage of the outer iteration does not converge in ``max_iterations``;
+        When the fine stage of the outer iteration does not converge in ``max_iterations``;
         ``residual_history`` is the inflow change and ``history`` the whole dict above.
     WakeConvergenceError, TrimError
         When a wake relaxation or a trim inside it fails (their own histories).
@@ -118,10 +135,17 @@ def solve_with_free_wake(problem, coupling=None, progress=False):
     stages = [fine]
     if coupling.coarse_dpsi_deg > fine.dpsi_deg:
         stages.insert(0, replace(fine, dpsi_deg=coupling.coarse_dpsi_deg))
+    history["coarse_converged"] = True
     bar = tqdm(desc="free wake", disable=not progress, leave=False)
     try:
         for settings in stages:
-            state, trim_history = _iterate(problem, state, settings, coupling, history, bar)
+            try:
+                state, trim_history = _iterate(problem, state, settings, coupling, history, bar)
+            except WakeCouplingError as exc:
+                if settings is fine:
+                    raise
+                state = exc.state  # the coarse stage is only a start: go on from where it is
+                history["coarse_converged"] = False
         return state, trim_history, history
     finally:
         bar.close()
@@ -133,6 +157,7 @@ _HISTORY = (
     "controls_change_deg",
     "wake_iterations",
     "wake_dpsi_deg",
+    "relaxation",
     "wake_seconds",
     "trim_seconds",
 )
@@ -141,7 +166,9 @@ _HISTORY = (
 def _iterate(problem, state, settings, coupling, history, bar):
     """Outer iterations with the wake at ``settings`` until converged; appends to ``history``."""
     inflow, blade = problem.inflow, problem.blade
+    omega, changes, last_cut = coupling.relaxation, [], 0
     for _ in range(coupling.max_iterations):
+        omega, last_cut = adapted_relaxation(omega, changes, last_cut, coupling)
         x = state.unknowns
         psi = problem.psi
         q, qd, _ = state.response.evaluate(psi)
@@ -156,7 +183,7 @@ def _iterate(problem, state, settings, coupling, history, bar):
             mu=problem.mu * np.cos(x[4]),
             alpha_s=float(x[4]),
             n_psi=problem.settings.n_psi,
-            relaxation=coupling.relaxation,
+            relaxation=omega,
             settings=settings,
         )
         history["wake_seconds"].append(time.perf_counter() - clock)
@@ -168,13 +195,18 @@ def _iterate(problem, state, settings, coupling, history, bar):
         state, trim_history = problem.solve(x0=x)
         history["trim_seconds"].append(time.perf_counter() - clock)
         control_change = float(np.rad2deg(np.max(np.abs(state.unknowns[:6] - x[:6]))))
+        changes.append(change)
         history["inflow_change"].append(change)
+        history["relaxation"].append(omega)
         history["inflow_change_max"].append(float(np.max(np.abs(delta))))
         history["controls_change_deg"].append(control_change)
         history["wake_iterations"].append(int(wake.attrs["iterations"]))
         history["wake_dpsi_deg"].append(float(settings.dpsi_deg))
         bar.set_postfix(
-            dpsi=f"{settings.dpsi_deg:g}", inflow=f"{change:.1e}", controls=f"{control_change:.2e}"
+            dpsi=f"{settings.dpsi_deg:g}",
+            omega=f"{omega:g}",
+            inflow=f"{change:.1e}",
+            controls=f"{control_change:.2e}",
         )
         bar.update()
         if change < coupling.inflow_tolerance and control_change < coupling.controls_tolerance_deg:
@@ -185,5 +217,33 @@ def _iterate(problem, state, settings, coupling, history, bar):
         coupling.max_iterations,
         history["inflow_change"],
     )
-    error.history = history
+    error.history, error.state = history, state
     raise error
+
+
+def adapted_relaxation(omega, changes, last_cut, coupling):
+    """The under-relaxation ω for the next outer iteration of a stage.
+
+    Parameters
+    ----------
+    omega : float
+        ω of the last iteration.
+    changes : list of float
+        The stage's inflow changes so far (RMS over the mean), oldest first.
+    last_cut : int
+        ``len(changes)`` when ω was last halved (0 at the start of the stage).
+    coupling : CouplingSettings
+        ``stall_ratio`` and ``min_relaxation``.
+
+    Returns
+    -------
+    omega, last_cut : float, int
+        ω halved (not below ``min_relaxation``) when the last change is above ``stall_ratio``
+        times the one two iterations before and two iterations have passed since the last
+        halving; otherwise unchanged.
+    """
+    n = len(changes)
+    stalled = n - last_cut >= 2 and n >= 3 and changes[-1] > coupling.stall_ratio * changes[-3]
+    if stalled and omega > coupling.min_relaxation:
+        return max(0.5 * omega, coupling.min_relaxation), n
+    return omega, last_cut

@@ -272,6 +272,11 @@ def free_wake_variables(wake, outer_history):
             "deg",
             "azimuth step of the wake in the outer iteration (grid sequencing)",
         ),
+        "coupling_relaxation": (
+            "relaxation",
+            "1",
+            "under-relaxation of the inflow map in the outer iteration (adaptive)",
+        ),
         "coupling_wake_seconds": ("wake_seconds", "s", "wall time of the wake relaxation"),
         "coupling_trim_seconds": (
             "trim_seconds",
@@ -298,6 +303,8 @@ def free_wake_variables(wake, outer_history):
             **{k: v for k, v in wake.attrs.items() if k.startswith("wake_")},
             **{f"wake_{k}": wake.attrs[k] for k in ("ct", "mu", "alpha_disk_rad")},
             "coupling_start_seconds": float(outer_history["start_seconds"]),
+            # netCDF attributes hold no booleans: 1 or 0
+            "coupling_coarse_converged": int(outer_history["coarse_converged"]),
         },
     )
     out["wake_psi"].attrs.update(units="rad", long_name="azimuth of blade 0 (wake time)")

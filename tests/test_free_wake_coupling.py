@@ -5,6 +5,7 @@ docs/validation.md ("Free-wake coupled solution").
 """
 
 from dataclasses import replace
+from types import SimpleNamespace
 
 import matplotlib
 import numpy as np
@@ -14,7 +15,11 @@ import xarray as xr
 from aeroelastic.cli import _root_load_report, main
 from aeroelastic.errors import WakeCouplingError
 from aeroelastic.flight import FlightCondition
-from aeroelastic.free_wake_coupling import CouplingSettings
+from aeroelastic.free_wake_coupling import (
+    CouplingSettings,
+    adapted_relaxation,
+    solve_with_free_wake,
+)
 from aeroelastic.free_wake_inflow import wake_settings_from_rotor
 from aeroelastic.rotor import load_rotor
 from aeroelastic.solve import solve
@@ -194,3 +199,50 @@ def test_cli_solve_offers_the_free_wake(capsys):
         main(["solve", "--help"])
     assert info.value.code == 0
     assert "free-wake" in capsys.readouterr().out
+
+
+def test_relaxation_is_halved_only_when_the_iteration_stalls():
+    coupling = CouplingSettings()
+    # the baseline's measured contraction (about 0.65 per iteration): never halved
+    contracting = [1.63, 0.95, 0.31, 0.20, 0.12, 0.088, 0.076, 0.054, 0.032, 0.023, 0.016]
+    omega, cut = coupling.relaxation, 0
+    for n in range(1, len(contracting) + 1):
+        omega, cut = adapted_relaxation(omega, contracting[:n], cut, coupling)
+    assert omega == coupling.relaxation and cut == 0
+    # the two-iteration cycle of the flexure case that failed (RMS change 2.8 % for ever):
+    # halved at the third change, then not again until two more iterations have passed
+    cycle = [0.028, 0.0281, 0.028, 0.0281, 0.028, 0.0281, 0.028]
+    omegas, omega, cut = [], coupling.relaxation, 0
+    for n in range(len(cycle) + 1):
+        omega, cut = adapted_relaxation(omega, cycle[:n], cut, coupling)
+        omegas.append(omega)
+    assert omegas == [0.5, 0.5, 0.5, 0.25, 0.25, 0.125, 0.125, 0.125]  # floor: min_relaxation
+    assert adapted_relaxation(0.5, cycle, 0, replace(coupling, stall_ratio=1.0))[0] == 0.5
+    with pytest.raises(ValueError, match="min_relaxation"):
+        CouplingSettings(relaxation=0.2, min_relaxation=0.3)
+
+
+def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage(monkeypatch):
+    # The coarse wake only supplies the start (the answer is the fine wake's fixed point), so
+    # its failure must not end the solution; a failure of the fine stage still raises.
+    fine = wake_settings_from_rotor(ROTOR)  # 5 deg: the default coupling adds a 10 deg stage
+    calls = []
+
+    def fake_iterate(problem, state, settings, coupling, history, bar):
+        calls.append((settings.dpsi_deg, state))
+        if settings.dpsi_deg == 10.0 or problem.fine_fails:
+            error = WakeCouplingError("stage failed", 30, [0.03])
+            error.history, error.state = history, f"after {settings.dpsi_deg:g}"
+            raise error
+        return "converged", [0.0]
+
+    monkeypatch.setattr("aeroelastic.free_wake_coupling._iterate", fake_iterate)
+    problem = SimpleNamespace(
+        inflow=SimpleNamespace(settings=fine), solve=lambda: ("drees start", []), fine_fails=False
+    )
+    state, _, history = solve_with_free_wake(problem)
+    assert calls == [(10.0, "drees start"), (5.0, "after 10")] and state == "converged"
+    assert history["coarse_converged"] is False
+    problem.fine_fails = True
+    with pytest.raises(WakeCouplingError, match="stage failed"):
+        solve_with_free_wake(problem)
