@@ -49,12 +49,16 @@ class CouplingSettings:
         of a 2 % random Γ perturbation), for which ω = 1 oscillates (measured: the wake
         relaxation fails by the third outer iteration) and ω = 0.5 damps every mode.
     stall_ratio : float
-        Adaptive under-relaxation: when the inflow change is still above this fraction of
-        the change two outer iterations before (a two-iteration cycle or no progress, where
-        a converging iteration contracts to about 0.65² ≈ 0.42), ω is halved, down to
-        ``min_relaxation``, and the test waits two iterations before it can halve again.
-        A halving ω turns a mode of gain g ≈ 1 − 2/ω, the one that cycles at ω, into a
-        contracting one. Allowed (0, 1]; 1 turns it off. Default 0.9.
+        Adaptive under-relaxation: when the inflow change (scaled to the nominal ω, see
+        below) is still above this fraction of the change four outer iterations before (a
+        cycle or no progress: a converging iteration contracts to about 0.65⁴ ≈ 0.18 over
+        four; measured at most 0.39 in converging runs, where single vortex-passage bumps
+        occur), ω is halved, down to ``min_relaxation``, and the test waits four iterations
+        before it can halve again. Halving ω turns a mode of gain g ≈ 1 − 2/ω, the one that
+        cycles at ω, into a contracting one. The inflow change measured with ω < relaxation
+        is scaled by relaxation/ω for the stall and convergence tests, so that a smaller ω
+        never makes the tolerance easier to meet. Allowed (0, 1]; 1 turns it off. Default
+        0.9.
     min_relaxation : float
         The smallest ω the halving goes to. Allowed (0, relaxation]. Default 0.125.
     coarse_dpsi_deg : float
@@ -195,7 +199,8 @@ def _iterate(problem, state, settings, coupling, history, bar):
         state, trim_history = problem.solve(x0=x)
         history["trim_seconds"].append(time.perf_counter() - clock)
         control_change = float(np.rad2deg(np.max(np.abs(state.unknowns[:6] - x[:6]))))
-        changes.append(change)
+        scaled = change * coupling.relaxation / omega  # as if at the nominal ω
+        changes.append(scaled)
         history["inflow_change"].append(change)
         history["relaxation"].append(omega)
         history["inflow_change_max"].append(float(np.max(np.abs(delta))))
@@ -209,7 +214,7 @@ def _iterate(problem, state, settings, coupling, history, bar):
             controls=f"{control_change:.2e}",
         )
         bar.update()
-        if change < coupling.inflow_tolerance and control_change < coupling.controls_tolerance_deg:
+        if scaled < coupling.inflow_tolerance and control_change < coupling.controls_tolerance_deg:
             return state, trim_history
     error = WakeCouplingError(
         f"free-wake coupling did not converge with the wake at dpsi = {settings.dpsi_deg:g} deg "
@@ -221,6 +226,10 @@ def _iterate(problem, state, settings, coupling, history, bar):
     raise error
 
 
+#: Outer iterations over which a stall is judged (and waited after a halving of ω).
+STALL_WINDOW = 4
+
+
 def adapted_relaxation(omega, changes, last_cut, coupling):
     """The under-relaxation ω for the next outer iteration of a stage.
 
@@ -229,7 +238,8 @@ def adapted_relaxation(omega, changes, last_cut, coupling):
     omega : float
         ω of the last iteration.
     changes : list of float
-        The stage's inflow changes so far (RMS over the mean), oldest first.
+        The stage's inflow changes so far (RMS over the mean, scaled to the nominal ω),
+        oldest first.
     last_cut : int
         ``len(changes)`` when ω was last halved (0 at the start of the stage).
     coupling : CouplingSettings
@@ -239,11 +249,11 @@ def adapted_relaxation(omega, changes, last_cut, coupling):
     -------
     omega, last_cut : float, int
         ω halved (not below ``min_relaxation``) when the last change is above ``stall_ratio``
-        times the one two iterations before and two iterations have passed since the last
-        halving; otherwise unchanged.
+        times the one :data:`STALL_WINDOW` iterations before and as many have passed since
+        the last halving; otherwise unchanged.
     """
-    n = len(changes)
-    stalled = n - last_cut >= 2 and n >= 3 and changes[-1] > coupling.stall_ratio * changes[-3]
+    n, w = len(changes), STALL_WINDOW
+    stalled = n - last_cut >= w and n > w and changes[-1] > coupling.stall_ratio * changes[-1 - w]
     if stalled and omega > coupling.min_relaxation:
         return max(0.5 * omega, coupling.min_relaxation), n
     return omega, last_cut

@@ -203,20 +203,23 @@ def test_cli_solve_offers_the_free_wake(capsys):
 
 def test_relaxation_is_halved_only_when_the_iteration_stalls():
     coupling = CouplingSettings()
-    # the baseline's measured contraction (about 0.65 per iteration): never halved
-    contracting = [1.63, 0.95, 0.31, 0.20, 0.12, 0.088, 0.076, 0.054, 0.032, 0.023, 0.016]
-    omega, cut = coupling.relaxation, 0
-    for n in range(1, len(contracting) + 1):
-        omega, cut = adapted_relaxation(omega, contracting[:n], cut, coupling)
-    assert omega == coupling.relaxation and cut == 0
-    # the two-iteration cycle of the flexure case that failed (RMS change 2.8 % for ever):
-    # halved at the third change, then not again until two more iterations have passed
-    cycle = [0.028, 0.0281, 0.028, 0.0281, 0.028, 0.0281, 0.028]
-    omegas, omega, cut = [], coupling.relaxation, 0
-    for n in range(len(cycle) + 1):
-        omega, cut = adapted_relaxation(omega, cycle[:n], cut, coupling)
-        omegas.append(omega)
-    assert omegas == [0.5, 0.5, 0.5, 0.25, 0.25, 0.125, 0.125, 0.125]  # floor: min_relaxation
+
+    def omegas(changes):
+        out, omega, cut = [], coupling.relaxation, 0
+        for n in range(len(changes) + 1):
+            omega, cut = adapted_relaxation(omega, changes[:n], cut, coupling)
+            out.append(omega)
+        return out
+
+    # measured converging histories, never halved: the baseline's 10 deg stage (about 0.65
+    # per iteration), and a control iterate's 5 deg stage with a vortex-passage bump
+    baseline = [1.63, 0.95, 0.31, 0.20, 0.12, 0.088, 0.076, 0.054, 0.032, 0.023, 0.016]
+    bump = [0.1912, 0.0918, 0.0508, 0.0341, 0.0243, 0.0357, 0.019, 0.012]
+    assert set(omegas(baseline)) == set(omegas(bump)) == {coupling.relaxation}
+    # the cycle of the flexure case that failed (RMS change 2.8 % for ever): halved once
+    # four changes are in, then not again until four more have passed; floor min_relaxation
+    cycle = [0.028, 0.0281] * 6
+    assert omegas(cycle) == [0.5] * 5 + [0.25] * 4 + [0.125] * 4
     assert adapted_relaxation(0.5, cycle, 0, replace(coupling, stall_ratio=1.0))[0] == 0.5
     with pytest.raises(ValueError, match="min_relaxation"):
         CouplingSettings(relaxation=0.2, min_relaxation=0.3)
