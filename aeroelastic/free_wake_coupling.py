@@ -49,16 +49,19 @@ class CouplingSettings:
         of a 2 % random Γ perturbation), for which ω = 1 oscillates (measured: the wake
         relaxation fails by the third outer iteration) and ω = 0.5 damps every mode.
     stall_ratio : float
-        Adaptive under-relaxation: when the inflow change (scaled to the nominal ω, see
-        below) is still above this fraction of the change four outer iterations before (a
-        cycle or no progress: a converging iteration contracts to about 0.65⁴ ≈ 0.18 over
-        four; measured at most 0.39 in converging runs, where single vortex-passage bumps
-        occur), ω is halved, down to ``min_relaxation``, and the test waits four iterations
-        before it can halve again. Halving ω turns a mode of gain g ≈ 1 − 2/ω, the one that
-        cycles at ω, into a contracting one. The inflow change measured with ω < relaxation
-        is scaled by relaxation/ω for the stall and convergence tests, so that a smaller ω
-        never makes the tolerance easier to meet. Allowed (0, 1]; 1 turns it off. Default
-        0.9.
+        Adaptive under-relaxation: when the estimated error of the inflow map (below) is
+        still above this fraction of the one four outer iterations before (a cycle, or a
+        noise floor: a converging iteration contracts to about 0.65⁴ ≈ 0.18 over four;
+        measured at most 0.39 in converging runs, where single vortex-passage bumps occur),
+        ω is halved, down to ``min_relaxation``, and the test waits four iterations before
+        it can halve again. Halving ω turns a mode of gain g ≈ 1 − 2/ω, the one that cycles
+        at ω, into a contracting one, and averages a map G whose output is noisy (vortices
+        passing near blade stations) over more iterations: for x ← x + ω (G(x) − x) with
+        noise σ on G, the iterate's error is σ √(ω/(2 − ω)) while the change per iteration is
+        ω σ √(2/(2 − ω)), so the error is the change over √(2ω). The convergence and stall
+        tests therefore use the change times √(relaxation/ω) — the change itself at the
+        nominal ω = 0.5, where √(2ω) = 1, which the tolerance was set for. Allowed (0, 1]; 1
+        turns it off. Default 0.9.
     min_relaxation : float
         The smallest ω the halving goes to. Allowed (0, relaxation]. Default 0.125.
     coarse_dpsi_deg : float
@@ -113,6 +116,7 @@ def solve_with_free_wake(problem, coupling=None, progress=False):
         Residual history of the last trim.
     history : dict of list
         Per outer iteration: ``inflow_change`` (RMS over the mean, see the module),
+        ``inflow_error`` (the change scaled to the error, see ``stall_ratio``),
         ``inflow_change_max`` (largest change at one station, ΩR), ``controls_change_deg``,
         ``wake_iterations``, ``wake_dpsi_deg`` (the stage), ``relaxation`` (the ω used),
         ``wake_seconds`` and
@@ -125,7 +129,7 @@ def solve_with_free_wake(problem, coupling=None, progress=False):
     ------
     WakeCouplingError
         When the fine stage of the outer iteration does not converge in ``max_iterations``;
-        ``residual_history`` is the inflow change and ``history`` the whole dict above.
+        ``residual_history`` is the inflow error and ``history`` the whole dict above.
     WakeConvergenceError, TrimError
         When a wake relaxation or a trim inside it fails (their own histories).
     """
@@ -143,13 +147,21 @@ def solve_with_free_wake(problem, coupling=None, progress=False):
     bar = tqdm(desc="free wake", disable=not progress, leave=False)
     try:
         for settings in stages:
-            try:
-                state, trim_history = _iterate(problem, state, settings, coupling, history, bar)
-            except WakeCouplingError as exc:
-                if settings is fine:
-                    raise
-                state = exc.state  # the coarse stage is only a start: go on from where it is
-                history["coarse_converged"] = False
+            converged, state, trim_history = _iterate(
+                problem, state, settings, coupling, history, bar
+            )
+            if not converged and settings is fine:
+                error = WakeCouplingError(
+                    f"free-wake coupling did not converge with the wake at dpsi = "
+                    f"{settings.dpsi_deg:g} deg (estimated error of the inflow map over its "
+                    "mean, see CouplingSettings.stall_ratio)",
+                    coupling.max_iterations,
+                    history["inflow_error"],
+                )
+                error.history = history  # plain lists: the error pickles across processes
+                raise error
+            # a coarse stage is only a start: when it does not converge, go on from its state
+            history["coarse_converged"] &= converged
         return state, trim_history, history
     finally:
         bar.close()
@@ -157,6 +169,7 @@ def solve_with_free_wake(problem, coupling=None, progress=False):
 
 _HISTORY = (
     "inflow_change",
+    "inflow_error",
     "inflow_change_max",
     "controls_change_deg",
     "wake_iterations",
@@ -168,11 +181,14 @@ _HISTORY = (
 
 
 def _iterate(problem, state, settings, coupling, history, bar):
-    """Outer iterations with the wake at ``settings`` until converged; appends to ``history``."""
+    """Outer iterations with the wake at ``settings`` until converged; appends to ``history``.
+
+    Returns (converged, last state, its trim residual history).
+    """
     inflow, blade = problem.inflow, problem.blade
-    omega, changes, last_cut = coupling.relaxation, [], 0
+    omega, errors, last_cut = coupling.relaxation, [], 0
     for _ in range(coupling.max_iterations):
-        omega, last_cut = adapted_relaxation(omega, changes, last_cut, coupling)
+        omega, last_cut = adapted_relaxation(omega, errors, last_cut, coupling)
         x = state.unknowns
         psi = problem.psi
         q, qd, _ = state.response.evaluate(psi)
@@ -199,9 +215,10 @@ def _iterate(problem, state, settings, coupling, history, bar):
         state, trim_history = problem.solve(x0=x)
         history["trim_seconds"].append(time.perf_counter() - clock)
         control_change = float(np.rad2deg(np.max(np.abs(state.unknowns[:6] - x[:6]))))
-        scaled = change * coupling.relaxation / omega  # as if at the nominal ω
-        changes.append(scaled)
+        error = change * np.sqrt(coupling.relaxation / omega)  # see stall_ratio
+        errors.append(error)
         history["inflow_change"].append(change)
+        history["inflow_error"].append(error)
         history["relaxation"].append(omega)
         history["inflow_change_max"].append(float(np.max(np.abs(delta))))
         history["controls_change_deg"].append(control_change)
@@ -214,16 +231,9 @@ def _iterate(problem, state, settings, coupling, history, bar):
             controls=f"{control_change:.2e}",
         )
         bar.update()
-        if scaled < coupling.inflow_tolerance and control_change < coupling.controls_tolerance_deg:
-            return state, trim_history
-    error = WakeCouplingError(
-        f"free-wake coupling did not converge with the wake at dpsi = {settings.dpsi_deg:g} deg "
-        "(RMS inflow change over the mean inflow)",
-        coupling.max_iterations,
-        history["inflow_change"],
-    )
-    error.history, error.state = history, state
-    raise error
+        if error < coupling.inflow_tolerance and control_change < coupling.controls_tolerance_deg:
+            return True, state, trim_history
+    return False, state, trim_history
 
 
 #: Outer iterations over which a stall is judged (and waited after a halving of ω).
@@ -238,8 +248,8 @@ def adapted_relaxation(omega, changes, last_cut, coupling):
     omega : float
         ω of the last iteration.
     changes : list of float
-        The stage's inflow changes so far (RMS over the mean, scaled to the nominal ω),
-        oldest first.
+        The stage's estimated inflow errors so far (the change scaled as explained under
+        :attr:`CouplingSettings.stall_ratio`), oldest first.
     last_cut : int
         ``len(changes)`` when ω was last halved (0 at the start of the stage).
     coupling : CouplingSettings

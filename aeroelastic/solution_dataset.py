@@ -272,6 +272,11 @@ def free_wake_variables(wake, outer_history):
             "deg",
             "azimuth step of the wake in the outer iteration (grid sequencing)",
         ),
+        "coupling_inflow_error": (
+            "inflow_error",
+            "1",
+            "estimated error of the inflow map, change x sqrt(omega0/omega), over its mean",
+        ),
         "coupling_relaxation": (
             "relaxation",
             "1",

@@ -4,6 +4,7 @@ The full resolution (Δψ = 5°, 4 turns) is in benchmarks/bench_free_wake_trim.
 docs/validation.md ("Free-wake coupled solution").
 """
 
+import pickle
 from dataclasses import replace
 from types import SimpleNamespace
 
@@ -227,25 +228,26 @@ def test_relaxation_is_halved_only_when_the_iteration_stalls():
 
 def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage(monkeypatch):
     # The coarse wake only supplies the start (the answer is the fine wake's fixed point), so
-    # its failure must not end the solution; a failure of the fine stage still raises.
+    # its failure must not end the solution; a failure of the fine stage still raises, with an
+    # error that pickles (a study's worker process sends it back to the parent).
     fine = wake_settings_from_rotor(ROTOR)  # 5 deg: the default coupling adds a 10 deg stage
     calls = []
 
     def fake_iterate(problem, state, settings, coupling, history, bar):
         calls.append((settings.dpsi_deg, state))
-        if settings.dpsi_deg == 10.0 or problem.fine_fails:
-            error = WakeCouplingError("stage failed", 30, [0.03])
-            error.history, error.state = history, f"after {settings.dpsi_deg:g}"
-            raise error
-        return "converged", [0.0]
+        history["inflow_error"].append(0.03)
+        converged = settings.dpsi_deg != 10.0 and not problem.fine_fails
+        return converged, f"after {settings.dpsi_deg:g}", [0.0]
 
     monkeypatch.setattr("aeroelastic.free_wake_coupling._iterate", fake_iterate)
     problem = SimpleNamespace(
         inflow=SimpleNamespace(settings=fine), solve=lambda: ("drees start", []), fine_fails=False
     )
     state, _, history = solve_with_free_wake(problem)
-    assert calls == [(10.0, "drees start"), (5.0, "after 10")] and state == "converged"
+    assert calls == [(10.0, "drees start"), (5.0, "after 10")] and state == "after 5"
     assert history["coarse_converged"] is False
     problem.fine_fails = True
-    with pytest.raises(WakeCouplingError, match="stage failed"):
+    with pytest.raises(WakeCouplingError, match="dpsi = 5 deg") as info:
         solve_with_free_wake(problem)
+    again = pickle.loads(pickle.dumps(info.value))
+    assert again.residual_history == [0.03, 0.03] and again.history["coarse_converged"] is False
