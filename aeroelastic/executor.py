@@ -45,27 +45,11 @@ def local_pool(max_workers=None):
     workers = available_workers() if max_workers is None else max_workers
     if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
         raise ValueError(f"max_workers = {max_workers!r}: must be an integer >= 1")
-    threads = max(1, available_workers() // workers)
-    return ProcessPoolExecutor(
-        workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=_share_cores,
-        initargs=(threads,),
-    )
-
-
-#: Environment variable Taichi reads for its CPU thread count (``ti.init`` config overrides).
-TAICHI_THREADS_VARIABLE = "TI_CPU_MAX_NUM_THREADS"
-
-
-def _share_cores(threads):
-    """Worker start-up: Taichi kernels use ``threads`` threads (the cores over the workers),
-    unless the user has set them; one Taichi thread pool per core and process, not per core.
-
-    Measured (two concurrent free-wake μ = 0.3 solves on the 2-core machine, quiet): one thread
-    each 32.2–32.3 s, Taichi's default (a thread per core in each) 33.6–35.0 s.
-    """
-    os.environ.setdefault(TAICHI_THREADS_VARIABLE, str(threads))
+    # Each worker's Taichi keeps a thread per core: sharing the cores out (one thread each
+    # for two workers) made two concurrent free-wake solves 4-8 % faster but a 2-worker
+    # optimal control 43 % slower (282 s against 197 s), whose single solves between the
+    # transfer-matrix columns then ran on one thread.
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
 
 
 class SerialExecutor(Executor):

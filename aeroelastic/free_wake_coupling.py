@@ -31,7 +31,11 @@ class CouplingSettings:
     Attributes
     ----------
     max_iterations : int
-        Outer iterations before :class:`WakeCouplingError`. Allowed [1, 200]. Default 30.
+        Outer iterations of a stage before :class:`WakeCouplingError` (fine stage) or the
+        hand-over (coarse stage). Allowed [1, 200]. Default 60: converging runs take 7–21
+        per stage, but after ω has been halved (``stall_ratio``) the contraction is slower
+        (measured at μ = 0.25 on a control iterate: the error still falling, 2.4e-2 → 1.4e-2
+        over the last five, when a budget of 30 ran out).
     inflow_tolerance : float
         Converged when the RMS change over the disk of the induced inflow map λ_i(ψ, r)
         between two outer iterations, over the map's mean, is below this… Allowed (0, 0.1].
@@ -75,7 +79,7 @@ class CouplingSettings:
         iterations at 5° without it).
     """
 
-    max_iterations: int = 30
+    max_iterations: int = 60
     inflow_tolerance: float = 0.01
     controls_tolerance_deg: float = 0.02
     relaxation: float = 0.5

@@ -92,19 +92,3 @@ def test_progress_bar_counts_every_finished_case(executor, monkeypatch):
     assert (bar.desc, bar.disable, bar.total, bar.n) == ("cases", False, 5, 5)
     run_cases(math.factorial, range(2), SerialExecutor())  # no label: a disabled bar
     assert _BARS[-1].disable
-
-
-def _taichi_threads(_):
-    return os.environ.get("TI_CPU_MAX_NUM_THREADS")
-
-
-def test_pool_workers_share_the_cores_between_their_taichi_threads(monkeypatch):
-    monkeypatch.delenv("TI_CPU_MAX_NUM_THREADS", raising=False)
-    monkeypatch.setattr("aeroelastic.executor.available_workers", lambda: 4)
-    with local_pool(2) as pool:
-        assert set(run_cases(_taichi_threads, range(2), executor=pool)) == {"2"}
-    with local_pool(8) as pool:  # more workers than cores: one thread each
-        assert run_cases(_taichi_threads, range(1), executor=pool) == ["1"]
-    monkeypatch.setenv("TI_CPU_MAX_NUM_THREADS", "3")  # the user's choice is kept
-    with local_pool(2) as pool:
-        assert run_cases(_taichi_threads, range(1), executor=pool) == ["3"]
