@@ -32,7 +32,7 @@ from IPython.display import display
 from aeroelastic.reproduce import STUDIES"""
 
 INFLOW_CAVEAT = (
-    "The paper's Sec. IV.C uses its free-vortex wake, and so does `INFLOW = \"free-wake\"` "
+    'The paper\'s Sec. IV.C uses its free-vortex wake, and so does `INFLOW = "free-wake"` '
     "(minutes per case at the paper's resolution; `rotorvib reproduce --out DIR` leaves its "
     "finished cases in `DIR/cases`, and `RESULTS_DIR` pointed there loads them instead of "
     "computing). CI runs these notebooks quick with the Drees stand-in, and every output says "
