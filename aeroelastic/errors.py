@@ -36,8 +36,14 @@ class ConvergenceError(RuntimeError):
     def __init__(self, message, iterations, residual_history):
         self.iterations = int(iterations)
         self.residual_history = [float(r) for r in residual_history]
+        self._message = message
         tail = ", ".join(f"{r:.3e}" for r in self.residual_history[-5:])
         super().__init__(f"{message} (after {self.iterations} iterations; last residuals: {tail})")
+
+    def __reduce__(self):
+        # rebuilt from the constructor's arguments (the default passes the formatted message
+        # alone), so that the error travels back from a worker process intact
+        return type(self), (self._message, self.iterations, self.residual_history), self.__dict__
 
 
 class ResponseConvergenceError(ConvergenceError):

@@ -1,6 +1,8 @@
 """Free-wake solution: hover and μ = 0.3 physics against independent references, convergence,
 errors and the result Dataset. Coarse lattices (Δψ = 10°) keep the whole file near 15 s."""
 
+import pickle
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -318,3 +320,14 @@ def test_marker_strength_is_zero_before_the_roll_up(cruise):
     gamma = cruise.gamma.values
     assert np.all(gamma[:, zeta_deg < 30.0 - 1e-9] == 0.0)
     np.testing.assert_allclose(gamma[:, zeta_deg >= 30.0 - 1e-9], float(cruise.gamma_tip[0]))
+
+
+def test_wake_errors_pickle_back_from_a_worker():
+    # a worker process sends its exception to the parent by pickling it
+    for error in (
+        WakeConvergenceError("relaxation stalled", 3, [1e-2, 2e-2, 3e-2], 1e-3, [0.1]),
+        MomentumInflowError("no momentum solution", 2, [0.5, 0.4]),
+    ):
+        again = pickle.loads(pickle.dumps(error))
+        assert type(again) is type(error) and str(again) == str(error)
+        assert again.residual_history == error.residual_history

@@ -60,6 +60,7 @@ class WakeConvergenceError(RuntimeError):
         self.residual_history = [float(r) for r in residual_history]
         self.inflow_history = [float(r) for r in inflow_history]
         self.tolerance = float(tolerance)
+        self._message = message
         tail = ", ".join(f"{r:.3e}" for r in self.residual_history[-5:])
         super().__init__(
             f"{message} (after {self.iterations} iterations, tolerance {self.tolerance:.1e} R; "
@@ -67,6 +68,11 @@ class WakeConvergenceError(RuntimeError):
             + (f"; last inflow change {self.inflow_history[-1]:.2e}" if self.inflow_history else "")
             + ")"
         )
+
+    def __reduce__(self):
+        # rebuilt from the constructor's arguments, so that it pickles back from a worker
+        args = (self._message, self.iterations, self.residual_history, self.tolerance)
+        return type(self), (*args, self.inflow_history), self.__dict__
 
 
 class MomentumInflowError(RuntimeError):
@@ -85,5 +91,9 @@ class MomentumInflowError(RuntimeError):
     def __init__(self, message, iterations, residual_history):
         self.iterations = int(iterations)
         self.residual_history = [float(r) for r in residual_history]
+        self._message = message
         tail = ", ".join(f"{r:.3e}" for r in self.residual_history[-5:])
         super().__init__(f"{message} (after {self.iterations} iterations; last residuals: {tail})")
+
+    def __reduce__(self):
+        return type(self), (self._message, self.iterations, self.residual_history), self.__dict__
