@@ -244,18 +244,18 @@ def _iterate(problem, state, settings, coupling, history, bar):
 STALL_WINDOW = 4
 
 
-def adapted_relaxation(omega, changes, last_cut, coupling):
+def adapted_relaxation(omega, errors, last_cut, coupling):
     """The under-relaxation ω for the next outer iteration of a stage.
 
     Parameters
     ----------
     omega : float
         ω of the last iteration.
-    changes : list of float
+    errors : list of float
         The stage's estimated inflow errors so far (the change scaled as explained under
         :attr:`CouplingSettings.stall_ratio`), oldest first.
     last_cut : int
-        ``len(changes)`` when ω was last halved (0 at the start of the stage).
+        ``len(errors)`` when ω was last halved (0 at the start of the stage).
     coupling : CouplingSettings
         ``stall_ratio`` and ``min_relaxation``.
 
@@ -266,8 +266,8 @@ def adapted_relaxation(omega, changes, last_cut, coupling):
         times the one :data:`STALL_WINDOW` iterations before and as many have passed since
         the last halving; otherwise unchanged.
     """
-    n, w = len(changes), STALL_WINDOW
-    stalled = n - last_cut >= w and n > w and changes[-1] > coupling.stall_ratio * changes[-1 - w]
+    n, w = len(errors), STALL_WINDOW
+    stalled = n - last_cut >= w and n > w and errors[-1] > coupling.stall_ratio * errors[-1 - w]
     if stalled and omega > coupling.min_relaxation:
         return max(0.5 * omega, coupling.min_relaxation), n
     return omega, last_cut

@@ -251,3 +251,23 @@ def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage
         solve_with_free_wake(problem)
     again = pickle.loads(pickle.dumps(info.value))
     assert again.residual_history == [0.03, 0.03] and again.history["coarse_converged"] is False
+
+
+@pytest.mark.parametrize("omega", [0.5, 0.25, 0.125])
+def test_error_of_an_under_relaxed_noisy_map_is_the_change_over_sqrt_2_omega(omega):
+    # Independent check of the error estimate the coupling converges on: iterate
+    # x <- x + omega (G(x) - x) with G = x* + noise (the inflow map's vortex-passage noise,
+    # no gain) and compare the iterate's RMS error with the RMS change per iteration.
+    rng = np.random.default_rng(7)
+    noise = rng.standard_normal((20_000, 64))  # 64 independent stations
+    x, errors, changes = np.zeros(64), [], []
+    for k, n in enumerate(noise):
+        step = omega * (n - x)  # G(x) - x with x* = 0
+        x = x + step
+        if k >= 200:  # past the transient (ω = 0.125: (1 - ω)^200 ≈ 1e-12)
+            errors.append(np.sqrt(np.mean(x**2)))
+            changes.append(np.sqrt(np.mean(step**2)))
+    estimate = np.mean(changes) * np.sqrt(0.5 / omega)  # what the coupling tests
+    # the estimate assumes the change's RMS over the error's equals sqrt(2ω); the sampled
+    # means carry ~0.2 % noise (1.3 M samples, correlated over 1/ω iterations): 2 % allowed
+    assert np.mean(errors) == pytest.approx(estimate, rel=0.02)
