@@ -27,7 +27,7 @@ demo: $(STAMP)
 	@mkdir -p build/demo
 	$(BIN)/rotorvib solve --mu 0.3 --inflow $(INFLOW) --out build/demo/baseline.nc
 	@echo "== beside the paper's Table 2a (free wake)"
-	@$(BIN)/python -c "from aeroelastic import netcdf_io, paper_comparison; \
+	@$(BIN)/python -c "from aeroelastic.app import paper_comparison; from aeroelastic.results import netcdf_io; \
 	print(paper_comparison.table2a_hub_vibration(netcdf_io.read_dataset('build/demo/baseline.nc')).round(2))"
 	@echo "== mu = 0.3 optimal 2,3/rev flap + lag stiffness beside the paper's Table 6 ($(DEMO_NOTE))"
 	$(BIN)/rotorvib optimize --mu 0.3 --inflow $(INFLOW) --devices flap,lag

@@ -6,13 +6,13 @@ nondimensional units (R, 1/Ω, m0) inside. See ``docs/conventions.md``.
 
 __version__ = "0.1.0"
 
-from aeroelastic.control import optimize_stiffness
-from aeroelastic.devices import DEVICES, StiffnessSchedule
+from aeroelastic.control.optimize import optimize_stiffness
 from aeroelastic.errors import RotorConfigError, TrimError
 from aeroelastic.flight import FlightCondition, SolverSettings
-from aeroelastic.modes import PAPER_MODE_COUNTS, ModalBasis, modal_basis, natural_modes
-from aeroelastic.rotor import Rotor, load_rotor, rotor_from_dict
-from aeroelastic.solve import solve
+from aeroelastic.structure.devices import DEVICES, StiffnessSchedule
+from aeroelastic.structure.modes import PAPER_MODE_COUNTS, ModalBasis, modal_basis, natural_modes
+from aeroelastic.structure.rotor import Rotor, load_rotor, rotor_from_dict
+from aeroelastic.trim.solve import solve
 
 __all__ = [
     "DEVICES",

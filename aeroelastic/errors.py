@@ -56,3 +56,7 @@ class TrimError(ConvergenceError):
 
 class WakeCouplingError(ConvergenceError):
     """The outer iteration between the trimmed response and the free wake did not converge."""
+
+
+class InflowConvergenceError(ConvergenceError):
+    """The momentum-theory iteration for the inflow did not converge."""

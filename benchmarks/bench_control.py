@@ -17,11 +17,11 @@ import time
 
 import numpy as np
 
-from aeroelastic.control import optimize_stiffness
+from aeroelastic.aero.inflow import INFLOW_MODELS
+from aeroelastic.app.paper import paper_tables
+from aeroelastic.control.optimize import optimize_stiffness
 from aeroelastic.executor import SerialExecutor, local_pool
 from aeroelastic.flight import FlightCondition
-from aeroelastic.paper import paper_tables
-from aeroelastic.solve import INFLOW_MODELS
 
 FLIGHT = FlightCondition(mu=0.3)
 

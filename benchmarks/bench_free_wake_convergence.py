@@ -13,12 +13,12 @@ import time
 
 import numpy as np
 
+from aeroelastic.aero.free_wake import FreeWake, wake_settings_from_rotor
+from aeroelastic.aero.momentum import glauert_induced_inflow
+from aeroelastic.app.paper import paper_tables
 from aeroelastic.flight import FlightCondition
-from aeroelastic.free_wake_inflow import wake_settings_from_rotor
-from aeroelastic.paper import paper_tables
-from aeroelastic.rotor import load_rotor
-from aeroelastic.solve import solve
-from wake.inflow import glauert_inflow
+from aeroelastic.structure.rotor import load_rotor
+from aeroelastic.trim.solve import solve
 
 CASES = [
     (0.25, {}),
@@ -44,9 +44,9 @@ def main():
     for mu, changes in CASES:
         settings = wake_settings_from_rotor(rotor, progress=False, **changes)
         start = time.perf_counter()
-        ds = solve(rotor, FlightCondition(mu=mu), inflow="free-wake", wake=settings)
+        ds = solve(rotor, FlightCondition(mu=mu), inflow=FreeWake(settings))
         seconds = time.perf_counter() - start
-        glauert = glauert_inflow(
+        glauert = glauert_induced_inflow(
             ds.attrs["wake_ct"], ds.attrs["wake_mu"], ds.attrs["wake_alpha_disk_rad"]
         )
         vib = ds.hub_vibration.values

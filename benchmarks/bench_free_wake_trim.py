@@ -15,11 +15,11 @@ from dataclasses import replace
 
 import numpy as np
 
-import aeroelastic.coupled_trim as coupled_trim
+import aeroelastic.trim.coupled as coupled_trim
+from aeroelastic.aero.free_wake import FreeWake, wake_settings_from_rotor
 from aeroelastic.flight import FlightCondition
-from aeroelastic.free_wake_inflow import wake_settings_from_rotor
-from aeroelastic.rotor import load_rotor
-from aeroelastic.solve import solve
+from aeroelastic.structure.rotor import load_rotor
+from aeroelastic.trim.solve import solve
 
 RESPONSE = [0.0]
 
@@ -52,6 +52,7 @@ def _one_relaxation_per_iteration(settings, ds):
         mu=ds.attrs["wake_mu"],
         alpha_disk=ds.attrs["wake_alpha_disk_rad"],
         ct=ds.attrs["wake_ct"],
+        momentum_inflow=ds.attrs["wake_momentum_inflow"],
         gamma_bound=gamma,
     )
     out = {}
@@ -71,7 +72,7 @@ def main():
     rotor = load_rotor("bo105")
     settings = wake_settings_from_rotor(rotor, progress=False)
     start = time.perf_counter()
-    ds = solve(rotor, FlightCondition(mu=0.3), inflow="free-wake", wake=settings)
+    ds = solve(rotor, FlightCondition(mu=0.3), inflow=FreeWake(settings))
     total = time.perf_counter() - start
     wake = float(ds.coupling_wake_seconds.sum())
     trim = float(ds.coupling_trim_seconds.sum()) + ds.attrs["coupling_start_seconds"]

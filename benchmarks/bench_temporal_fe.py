@@ -10,8 +10,8 @@ import time
 
 import numpy as np
 
-from aeroelastic.temporal_fe import SecondOrderSystem, solve_periodic
-from aeroelastic.time_marching import shoot_periodic
+from aeroelastic.reference.time_marching import shoot_periodic
+from aeroelastic.response.temporal_fe import SecondOrderSystem, solve_periodic
 
 FREQUENCIES = np.array([1.147, 3.399, 7.447, 13.342, 0.750, 4.364, 10.963, 20.653, 4.590, 13.595])
 FLAP, LAG, TORSION = slice(0, 4), slice(4, 8), slice(8, 10)

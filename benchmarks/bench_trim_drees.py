@@ -11,10 +11,10 @@ from contextlib import contextmanager
 
 import numpy as np
 
-import aeroelastic.coupled_trim as coupled_trim
+import aeroelastic.trim.coupled as coupled_trim
 from aeroelastic.flight import FlightCondition
-from aeroelastic.solution_dataset import solution_dataset
-from aeroelastic.solve import build_problem
+from aeroelastic.results.solution import solution_dataset
+from aeroelastic.trim.solve import build_problem
 
 TIMES = {"response": 0.0, "loads": 0.0}
 
@@ -42,8 +42,8 @@ def main():
     problem, blade, settings = build_problem("bo105", flight)
     setup = time.perf_counter() - start
     blade.distributed_loads = _wrap("loads", blade.distributed_loads)
-    state, history = problem.solve()
-    ds = solution_dataset(blade, flight, "drees", settings, state, history)
+    solution = problem.inflow.converge(problem)
+    ds = solution_dataset(blade, flight, problem.inflow.name, settings, solution)
     total = time.perf_counter() - start
     trim = total - setup - TIMES["response"] - TIMES["loads"]
     print(f"trimmed BO-105, mu = 0.35, Drees inflow: {total:.2f} s total (target 5 s)")
@@ -52,7 +52,7 @@ def main():
         f"  periodic response      {TIMES['response']:6.3f} s in {problem.response_solves} solves"
     )
     print(f"  loads (summation)      {TIMES['loads']:6.3f} s")
-    print(f"  trim Newton and rest   {trim:6.3f} s, {len(history) - 1} iterations")
+    print(f"  trim Newton and rest   {trim:6.3f} s, {len(solution.trim_history) - 1} iterations")
     print("  controls (deg):", np.round(ds.controls.values, 3))
     print("  4/rev hub vibration (%):", np.round(ds.hub_vibration.values, 3))
 

@@ -14,6 +14,7 @@ import time
 import numpy as np
 import xarray as xr
 
+from aeroelastic.aero.momentum import glauert_induced_inflow
 from wake import WakeSettings, solve_wake
 
 N_BLADES, MU, CT, ALPHA_DEG = 4, 0.3, 0.007, 5.0
@@ -35,7 +36,9 @@ def bound_circulation(n_psi=72, n_r=20):
 def main(dpsi_deg=5.0, n_free_turns=4):
     settings = WakeSettings(dpsi_deg=dpsi_deg, n_free_turns=n_free_turns, progress=False)
     gamma = bound_circulation()
-    kwargs = dict(n_blades=N_BLADES, mu=MU, alpha_disk=np.radians(ALPHA_DEG), ct=CT)
+    alpha = np.radians(ALPHA_DEG)
+    kwargs = dict(n_blades=N_BLADES, mu=MU, alpha_disk=alpha, ct=CT)
+    kwargs["momentum_inflow"] = glauert_induced_inflow(CT, MU, alpha)
     solve_wake(
         WakeSettings(dpsi_deg=30.0, n_free_turns=1, progress=False), gamma_bound=gamma, **kwargs
     )  # compile or load the kernel from the cache

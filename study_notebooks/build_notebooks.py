@@ -3,7 +3,7 @@
 Run ``.venv/bin/python study_notebooks/build_notebooks.py`` after changing this file; the
 notebooks are generated, not edited by hand (``tests/test_notebooks.py`` checks that the
 committed ones are what this script writes). Every computation, figure and table comes from
-:mod:`aeroelastic.reproduce` (``STUDIES``), the same code as ``rotorvib reproduce``; the
+:mod:`aeroelastic.app.reproduce` (``STUDIES``), the same code as ``rotorvib reproduce``; the
 notebooks add the paper's context and the reasons for the differences.
 
 Each notebook has a parameters cell (tagged ``parameters``, papermill style): ``QUICK``
@@ -29,7 +29,7 @@ SETUP = """\
 %matplotlib inline
 from IPython.display import display
 
-from aeroelastic.reproduce import STUDIES"""
+from aeroelastic.app.reproduce import STUDIES"""
 
 INFLOW_CAVEAT = (
     'The paper\'s Sec. IV.C uses its free-vortex wake, and so does `INFLOW = "free-wake"` '

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from aeroelastic.aerodynamics import (
+from aeroelastic.aero.sections import (
     air_density_parameter,
     angle_of_attack,
     section_load_derivatives,
@@ -220,7 +220,7 @@ def test_velocities_of_rigidly_displaced_blade_are_second_order_accurate():
 def test_lift_blend_is_linear_then_joins_the_flat_plate_smoothly():
     # aα exactly up to 25°; beyond, C¹ and odd, reaching 0 with slope −a at ±90°, so that C_l
     # is continuous with a continuous slope across the wrap of α (flow normal to the chord).
-    from aeroelastic.aerodynamics import LINEAR_LIFT_LIMIT, lift_coefficient
+    from aeroelastic.aero.sections import LINEAR_LIFT_LIMIT, lift_coefficient
 
     a = 5.73
     alpha = np.linspace(-LINEAR_LIFT_LIMIT, LINEAR_LIFT_LIMIT, 11)

@@ -6,9 +6,9 @@ import sys
 import numpy as np
 import pytest
 
-from aeroelastic.cli import COMMANDS, EXIT_BAD_INPUT, main
-from aeroelastic.netcdf_io import read_dataset
-from aeroelastic.paper import table1_frequencies
+from aeroelastic.app.cli import COMMANDS, EXIT_BAD_INPUT, main
+from aeroelastic.app.paper import table1_frequencies
+from aeroelastic.results.netcdf_io import read_dataset
 
 TABLE1 = table1_frequencies()
 
@@ -45,7 +45,7 @@ def test_bad_rotor_file_exits_2_without_traceback(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text('name = "x"\n[main_rotor]\nn_blades = 1\n')
     result = subprocess.run(
-        [sys.executable, "-m", "aeroelastic.cli", "modes", "--rotor", str(bad)],
+        [sys.executable, "-m", "aeroelastic.app.cli", "modes", "--rotor", str(bad)],
         capture_output=True,
         text=True,
         check=False,

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from aeroelastic.cli import EXIT_BAD_INPUT, main
-from aeroelastic.devices import StiffnessSchedule
+from aeroelastic.app.cli import EXIT_BAD_INPUT, main
 from aeroelastic.errors import ScheduleFileError
-from aeroelastic.netcdf_io import read_dataset
-from aeroelastic.schedule_file import read_schedule, schedule_from_dict, schedule_to_toml
+from aeroelastic.results.netcdf_io import read_dataset
+from aeroelastic.structure.devices import StiffnessSchedule
+from aeroelastic.structure.schedule_file import read_schedule, schedule_from_dict, schedule_to_toml
 
 
 def test_solve_prints_controls_and_table_a2_and_writes_netcdf(tmp_path, capsys):

@@ -2,9 +2,9 @@
 
 import pytest
 
-from aeroelastic.cli import EXIT_BAD_INPUT, main
-from aeroelastic.netcdf_io import read_dataset
-from aeroelastic.paper import paper_tables
+from aeroelastic.app.cli import EXIT_BAD_INPUT, main
+from aeroelastic.app.paper import paper_tables
+from aeroelastic.results.netcdf_io import read_dataset
 
 
 def test_optimize_prints_table_3_beside_ours_and_writes_netcdf(tmp_path, capsys):

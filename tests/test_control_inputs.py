@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from aeroelastic.control_inputs import ControlInputs
-from aeroelastic.devices import StiffnessSchedule
+from aeroelastic.control.inputs import ControlInputs
 from aeroelastic.errors import InputError
+from aeroelastic.structure.devices import StiffnessSchedule
 
 RNG = np.random.default_rng(9)
 

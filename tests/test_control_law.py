@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from aeroelastic.control_inputs import ControlInputs
-from aeroelastic.control_law import (
+from aeroelastic.control.inputs import ControlInputs
+from aeroelastic.control.law import (
     bounded_optimal_input,
     input_weights,
     optimal_input,

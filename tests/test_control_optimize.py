@@ -3,16 +3,16 @@
 import numpy as np
 import pytest
 
-from aeroelastic.control import hub_outputs, optimize_stiffness
-from aeroelastic.control_dataset import BOUND_SAMPLES
-from aeroelastic.control_inputs import ControlInputs
-from aeroelastic.devices import StiffnessSchedule
+from aeroelastic.control.dataset import BOUND_SAMPLES
+from aeroelastic.control.inputs import ControlInputs
+from aeroelastic.control.optimize import hub_outputs, optimize_stiffness
 from aeroelastic.errors import InputError
 from aeroelastic.executor import SerialExecutor, local_pool
 from aeroelastic.flight import FlightCondition, SolverSettings
-from aeroelastic.netcdf_io import read_dataset, write_dataset
-from aeroelastic.rotor import load_rotor
-from aeroelastic.solve import solve
+from aeroelastic.results.netcdf_io import read_dataset, write_dataset
+from aeroelastic.structure.devices import StiffnessSchedule
+from aeroelastic.structure.rotor import load_rotor
+from aeroelastic.trim.solve import solve
 
 #: 6 quartic temporal elements: 4/rev hub loads within 1.5 % of the default (8 quintic)
 #: settings, at about half the cost.

@@ -12,12 +12,12 @@ import pytest
 
 distributed = pytest.importorskip("distributed")
 
-from aeroelastic.control import optimize_stiffness  # noqa: E402
+from aeroelastic.app.studies.cases import QUICK_SETTINGS, solve_case  # noqa: E402
+from aeroelastic.app.studies.runner import Case, run_study  # noqa: E402
+from aeroelastic.control.optimize import optimize_stiffness  # noqa: E402
 from aeroelastic.executor import SerialExecutor  # noqa: E402
 from aeroelastic.flight import FlightCondition, SolverSettings  # noqa: E402
-from aeroelastic.rotor import load_rotor  # noqa: E402
-from aeroelastic.studies.cases import QUICK_SETTINGS, solve_case  # noqa: E402
-from aeroelastic.studies.runner import Case, run_study  # noqa: E402
+from aeroelastic.structure.rotor import load_rotor  # noqa: E402
 
 SERIAL = SerialExecutor()
 ROTOR = load_rotor("bo105")

@@ -5,11 +5,11 @@ import pytest
 import scipy.linalg
 from scipy.optimize import brentq
 
-from aeroelastic.assembly import assemble_blade, interpolation_matrices
-from aeroelastic.beam_element import element_matrices, hermite, lagrange_quadratic
-from aeroelastic.mesh import BladeMesh, blade_mesh
-from aeroelastic.modes import natural_modes
-from aeroelastic.rotor import load_rotor
+from aeroelastic.structure.assembly import assemble_blade, interpolation_matrices
+from aeroelastic.structure.beam_element import element_matrices, hermite, lagrange_quadratic
+from aeroelastic.structure.mesh import BladeMesh, blade_mesh
+from aeroelastic.structure.modes import natural_modes
+from aeroelastic.structure.rotor import load_rotor
 
 BO105 = load_rotor("bo105")
 

@@ -13,24 +13,24 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from aeroelastic.cli import _root_load_report, main
-from aeroelastic.errors import WakeCouplingError
-from aeroelastic.flight import FlightCondition
-from aeroelastic.free_wake_coupling import (
+from aeroelastic.aero.free_wake import FreeWake, wake_settings_from_rotor
+from aeroelastic.aero.free_wake_coupling import (
     CouplingSettings,
     adapted_relaxation,
     solve_with_free_wake,
 )
-from aeroelastic.free_wake_inflow import wake_settings_from_rotor
-from aeroelastic.rotor import load_rotor
-from aeroelastic.solve import solve
-from aeroelastic.wake_plots import (
+from aeroelastic.aero.momentum import glauert_induced_inflow
+from aeroelastic.app.cli import _root_load_report, main
+from aeroelastic.app.wake_plots import (
     plot_hub_vibration_beside_paper,
     plot_inflow_map,
     plot_wake_geometry,
 )
+from aeroelastic.errors import WakeCouplingError
+from aeroelastic.flight import FlightCondition
+from aeroelastic.structure.rotor import load_rotor
+from aeroelastic.trim.solve import solve
 from wake.errors import WakeConvergenceError
-from wake.inflow import glauert_inflow
 from wake.settings import WakeSettings
 from wake.solve import solve_wake
 
@@ -46,9 +46,8 @@ def coupled(mu, coupling=None, **wake):
     key = (mu, coupling, tuple(sorted(wake.items())))
     if key not in _CACHE:
         settings = wake_settings_from_rotor(ROTOR, **{**COARSE, **wake})
-        _CACHE[key] = solve(
-            ROTOR, FlightCondition(mu=mu), inflow="free-wake", wake=settings, coupling=coupling
-        )
+        model = FreeWake(settings, CouplingSettings() if coupling is None else coupling)
+        _CACHE[key] = solve(ROTOR, FlightCondition(mu=mu), inflow=model)
     return _CACHE[key]
 
 
@@ -88,7 +87,7 @@ def test_mean_inflow_against_glauert(mu, tolerance):
     # vortices make the wake's mean a few % higher). At μ = 0.25 the coarse 10° wake of the
     # test is +12.8 %, the paper's 5° wake +8.8 % (docs/validation.md): 15 % for that case.
     ds = coupled(mu)
-    reference = glauert_inflow(
+    reference = glauert_induced_inflow(
         ds.attrs["wake_ct"], ds.attrs["wake_mu"], ds.attrs["wake_alpha_disk_rad"]
     )
     assert disk_mean(ds) == pytest.approx(reference, rel=tolerance)
@@ -183,6 +182,7 @@ def test_wake_relaxation_also_converges_on_the_inflow_at_the_blade():
         coords={"psi": np.arange(36) * np.pi / 18, "r": r},
     )
     args = dict(n_blades=4, mu=0.3, alpha_disk=np.radians(4.0), ct=0.007, gamma_bound=gamma)
+    args["momentum_inflow"] = glauert_induced_inflow(0.007, 0.3, np.radians(4.0))
     base = WakeSettings(dpsi_deg=10.0, n_free_turns=2, progress=False, tolerance=0.05)
     loose = solve_wake(replace(base, inflow_tolerance=0.5), **args)
     tight = solve_wake(replace(base, inflow_tolerance=1e-4), **args)
@@ -233,22 +233,21 @@ def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage
     fine = wake_settings_from_rotor(ROTOR)  # 5 deg: the default coupling adds a 10 deg stage
     calls = []
 
-    def fake_iterate(problem, state, settings, coupling, history, bar):
+    def fake_iterate(problem, relaxation, state, settings, coupling, history, bar):
         calls.append((settings.dpsi_deg, state))
         history["inflow_error"].append(0.03)
         converged = settings.dpsi_deg != 10.0 and not problem.fine_fails
-        return converged, f"after {settings.dpsi_deg:g}", [0.0]
+        return converged, problem, f"after {settings.dpsi_deg:g}", [0.0]
 
-    monkeypatch.setattr("aeroelastic.free_wake_coupling._iterate", fake_iterate)
-    problem = SimpleNamespace(
-        inflow=SimpleNamespace(settings=fine), solve=lambda: ("drees start", []), fine_fails=False
-    )
-    state, _, history = solve_with_free_wake(problem)
-    assert calls == [(10.0, "drees start"), (5.0, "after 10")] and state == "after 5"
-    assert history["coarse_converged"] is False
+    monkeypatch.setattr("aeroelastic.aero.free_wake_coupling._iterate", fake_iterate)
+    problem = SimpleNamespace(solve=lambda: ("drees start", []), fine_fails=False)
+    relaxation = SimpleNamespace(settings=fine, wake=None)
+    solution = solve_with_free_wake(problem, relaxation)
+    assert calls == [(10.0, "drees start"), (5.0, "after 10")] and solution.state == "after 5"
+    assert solution.outer_history["coarse_converged"] is False
     problem.fine_fails = True
     with pytest.raises(WakeCouplingError, match="dpsi = 5 deg") as info:
-        solve_with_free_wake(problem)
+        solve_with_free_wake(problem, relaxation)
     again = pickle.loads(pickle.dumps(info.value))
     assert again.residual_history == [0.03, 0.03] and again.history["coarse_converged"] is False
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aeroelastic.harmonics import amplitude, harmonics, synthesize, uniform_azimuths
+from aeroelastic.loads.harmonics import amplitude, harmonics, synthesize, uniform_azimuths
 
 
 def test_recovers_known_coefficients_exactly():

@@ -5,15 +5,19 @@ import math
 import numpy as np
 import pytest
 
-from aeroelastic.inflow import (
+from aeroelastic.aero.free_wake import FreeWake
+from aeroelastic.aero.inflow import (
+    INFLOW_MODELS,
     DreesInflow,
-    InflowConvergenceError,
     InflowModel,
     InflowState,
     UniformInflow,
     drees_coefficients,
-    glauert_inflow,
+    inflow_model,
 )
+from aeroelastic.aero.momentum import glauert_induced_inflow, glauert_inflow
+from aeroelastic.errors import InflowConvergenceError
+from aeroelastic.structure.rotor import load_rotor
 
 CT = 0.0070  # C_T/σ = 0.07 with σ = 0.1 (Table 1)
 
@@ -24,6 +28,8 @@ def test_hover_is_momentum_theory():
     # Negative thrust in hover: the induced flow is upward, |λ| the same.
     assert glauert_inflow(-CT, 0.0) == pytest.approx(-math.sqrt(CT / 2), rel=1e-14)
     assert glauert_inflow(0.0, 0.3, 0.05) == pytest.approx(0.3 * math.tan(0.05), rel=1e-15)
+    # the induced part alone: at high μ it tends to C_T/(2μ)
+    assert glauert_induced_inflow(CT, 0.9, 0.0) == pytest.approx(CT / 1.8, rel=1e-3)
 
 
 @pytest.mark.parametrize("mu", [0.0, 0.05, 0.1, 0.2, 0.35, 0.5])
@@ -61,13 +67,11 @@ def test_drees_coefficients():
 
 
 def test_drees_inflow_distribution():
-    model = DreesInflow()
     state = InflowState(CT, 0.3, 0.06)
-    model.update(state)
-    uniform = UniformInflow()
-    uniform.update(state)
+    model = DreesInflow().field(state)
+    uniform = UniformInflow().field(state)
     psi = np.deg2rad([0.0, 90.0, 180.0, 270.0])
-    lam = model.inflow(psi, np.array([1.0]))[:, 0]
+    lam = model(psi, np.array([1.0]))[:, 0]
     # ψ = 0 is aft: more downwash at the rear of the disk than at the front.
     assert lam[0] > lam[2]
     # More downwash on the retreating side (k_y < 0).
@@ -76,20 +80,17 @@ def test_drees_inflow_distribution():
     psi = np.linspace(0, 2 * np.pi, 64, endpoint=False)
     r, w = np.polynomial.legendre.leggauss(8)
     r, w = 0.5 * (r + 1), 0.5 * w
-    grid = model.inflow(psi, r)
+    grid = model(psi, r)
     # Area-weighted mean ∫∫λ r dr dψ / π: the cos ψ, sin ψ terms cancel over equal azimuths.
     assert ((grid * r) @ w).mean() / (r @ w) == pytest.approx(uniform.total, rel=1e-13)
     # At the hub the gradient vanishes: λ(r = 0) is uniform.
-    np.testing.assert_allclose(model.inflow(psi, np.array([0.0]))[:, 0], uniform.total, rtol=1e-14)
+    np.testing.assert_allclose(model(psi, np.array([0.0]))[:, 0], uniform.total, rtol=1e-14)
 
 
 def test_interface_and_errors():
     for model in (UniformInflow(), DreesInflow()):
         assert isinstance(model, InflowModel)
-        with pytest.raises(RuntimeError, match="update"):
-            model.inflow(np.zeros(2), np.ones(3))
-        model.update(InflowState(CT, 0.2, 0.03))
-        assert model.inflow(np.zeros(2), np.ones(3)).shape == (2, 3)
+        assert model.field(InflowState(CT, 0.2, 0.03))(np.zeros(2), np.ones(3)).shape == (2, 3)
     with pytest.raises(ValueError, match="advance_ratio"):
         InflowState(CT, -0.1)
     with pytest.raises(ValueError, match="disk_angle"):
@@ -99,3 +100,24 @@ def test_interface_and_errors():
     with pytest.raises(InflowConvergenceError) as info:
         glauert_inflow(CT, 0.1, 0.0, max_iterations=1)
     assert info.value.iterations == 1 and len(info.value.residual_history) == 1
+
+
+def test_models_are_values_resolved_from_names_in_one_place():
+    # A model is an immutable value: equal models compare equal, and its field depends on the
+    # state passed in, not on an earlier call.
+    assert DreesInflow() == inflow_model("drees") and UniformInflow() == inflow_model("uniform")
+    model = DreesInflow()
+    low, high = InflowState(0.004, 0.2, 0.03), InflowState(0.008, 0.2, 0.03)
+    first = model.field(low)(np.zeros(1), np.ones(1))
+    model.field(high)
+    np.testing.assert_array_equal(model.field(low)(np.zeros(1), np.ones(1)), first)
+    # the free wake by name takes the rotor file's [wake] table (near_wake_deg = 60 there)
+    rotor = load_rotor("bo105")
+    wake = inflow_model("free-wake", rotor)
+    assert isinstance(wake, FreeWake) and wake.settings.near_wake_deg == 60.0
+    assert inflow_model(wake, rotor) is wake  # a model with its settings is used as given
+    assert sorted(INFLOW_MODELS) == ["drees", "free-wake", "uniform"]
+    with pytest.raises(ValueError, match="allowed"):
+        inflow_model("vortex-ring")
+    with pytest.raises(ValueError, match="inflow model"):
+        inflow_model(3.0)

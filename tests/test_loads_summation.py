@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from aeroelastic.harmonics import harmonics, uniform_azimuths
-from aeroelastic.hub_loads import rotating_to_hub, sum_over_blades
-from aeroelastic.root_loads import named_root_loads, span_integral
+from aeroelastic.loads.harmonics import harmonics, uniform_azimuths
+from aeroelastic.loads.hub_loads import rotating_to_hub, sum_over_blades
+from aeroelastic.loads.root_loads import named_root_loads, span_integral
 
 
 def _gauss(a, b, n):

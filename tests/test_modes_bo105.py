@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from aeroelastic import StiffnessSchedule, load_rotor, modal_basis, natural_modes
-from aeroelastic.assembly import assemble_blade
-from aeroelastic.fe_convergence import fe_convergence
-from aeroelastic.modes import ModeSelectionError
-from aeroelastic.paper import paper_tables
+from aeroelastic.app.paper import paper_tables
+from aeroelastic.structure.assembly import assemble_blade
+from aeroelastic.structure.fe_convergence import fe_convergence
+from aeroelastic.structure.modes import ModeSelectionError
 
 BO105 = load_rotor("bo105")
 

@@ -7,8 +7,8 @@ import pytest
 import xarray as xr
 
 from aeroelastic import load_rotor, natural_modes
-from aeroelastic.fe_convergence import fe_convergence
-from aeroelastic.netcdf_io import netcdf_safe, read_dataset, write_dataset
+from aeroelastic.results.netcdf_io import netcdf_safe, read_dataset, write_dataset
+from aeroelastic.structure.fe_convergence import fe_convergence
 
 BO105 = load_rotor("bo105")
 

@@ -15,10 +15,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from aeroelastic import cli
-from aeroelastic import reproduce as rp
-from aeroelastic.netcdf_io import read_dataset
-from aeroelastic.paper import paper_tables
+from aeroelastic.app import cli
+from aeroelastic.app import reproduce as rp
+from aeroelastic.app.paper import paper_tables
+from aeroelastic.results.netcdf_io import read_dataset
 
 STAND_IN = "Drees inflow stand-in for the paper's free wake"
 #: Every paper table and figure the report must put ours beside (the issue's list).
@@ -42,7 +42,7 @@ HEADINGS = [
 
 def _rotorvib(*args):
     exe = shutil.which("rotorvib", path=str(Path(sys.executable).parent))
-    command = [exe] if exe else [sys.executable, "-m", "aeroelastic.cli"]
+    command = [exe] if exe else [sys.executable, "-m", "aeroelastic.app.cli"]
     return subprocess.run([*command, *args], capture_output=True, text=True, timeout=600)
 
 

@@ -6,16 +6,16 @@ Coarse settings keep each case well under a second; tolerances are stated case b
 import numpy as np
 import pytest
 
-from aeroelastic.blade_model import BladeModel, OperatingPoint
-from aeroelastic.devices import StiffnessSchedule
+from aeroelastic.aero.inflow import InflowState, UniformInflow
 from aeroelastic.flight import FlightCondition, SolverSettings
-from aeroelastic.harmonics import amplitude, harmonics
-from aeroelastic.inflow import InflowState, UniformInflow
-from aeroelastic.modes import modal_basis
-from aeroelastic.rigid_flap import RigidFlapBlade
-from aeroelastic.rotor import load_rotor
-from aeroelastic.solve import build_problem, solve
-from aeroelastic.temporal_fe import solve_periodic
+from aeroelastic.loads.harmonics import amplitude, harmonics
+from aeroelastic.reference.rigid_flap import RigidFlapBlade
+from aeroelastic.response.blade_model import BladeModel, OperatingPoint
+from aeroelastic.response.temporal_fe import solve_periodic
+from aeroelastic.structure.devices import StiffnessSchedule
+from aeroelastic.structure.modes import modal_basis
+from aeroelastic.structure.rotor import load_rotor
+from aeroelastic.trim.solve import build_problem, solve
 
 BO105 = load_rotor("bo105")
 
@@ -118,10 +118,9 @@ def test_stiff_blade_on_a_soft_flexure_flaps_like_a_rigid_hinged_blade():
     assert 1.05 < nu < 1.15  # hinge offset and spring of a stiff hingeless rotor
 
     mu, theta0, theta1s = 0.1, np.radians(8.0), np.radians(-2.0)
-    inflow = UniformInflow()
-    inflow.update(InflowState(0.006, mu, np.radians(2.0)))
+    inflow = UniformInflow().field(InflowState(0.006, mu, np.radians(2.0)))
     blade = BladeModel(basis)
-    op = OperatingPoint(theta0, 0.0, theta1s, mu, inflow.inflow, StiffnessSchedule.baseline())
+    op = OperatingPoint(theta0, 0.0, theta1s, mu, inflow, StiffnessSchedule.baseline())
     elastic = solve_periodic(blade.system(op), 8, 5)
     slope = basis.shapes_at([1.0]).w_r[0]  # tip slope per modal coordinate = flapping angle
     elastic_beta = elastic.harmonics(2)[..., 0] * slope[0]
@@ -159,9 +158,9 @@ def test_temporal_fe_hub_loads_agree_with_time_marching_on_the_full_blade(trimme
     # on the same 10-mode equations at the trimmed μ = 0.35 point. The default temporal mesh
     # (8 elements of order 5) is converged to 2e-4 in the N_b/rev hub loads (convergence study
     # in docs/validation.md); the issue asks 1 %, the test holds 0.1 %.
-    from aeroelastic.hub_loads import rotating_to_hub, sum_over_blades
-    from aeroelastic.root_loads import span_integral
-    from aeroelastic.time_marching import shoot_periodic
+    from aeroelastic.loads.hub_loads import rotating_to_hub, sum_over_blades
+    from aeroelastic.loads.root_loads import span_integral
+    from aeroelastic.reference.time_marching import shoot_periodic
 
     problem, blade, state, _ = trimmed_035
     system = blade.system(state.operating_point)

@@ -16,11 +16,11 @@ angles shrink, with a difference quadratic in the angles.
 import numpy as np
 import pytest
 
-from aeroelastic.aerodynamics import air_density_parameter
-from aeroelastic.inflow import DreesInflow, InflowModel, InflowState
-from aeroelastic.rigid_flap import RigidFlapBlade
-from aeroelastic.temporal_fe import solve_periodic
-from aeroelastic.time_marching import shoot_periodic
+from aeroelastic.aero.inflow import DreesInflow, InflowState
+from aeroelastic.aero.sections import air_density_parameter
+from aeroelastic.reference.rigid_flap import RigidFlapBlade
+from aeroelastic.reference.time_marching import shoot_periodic
+from aeroelastic.response.temporal_fe import solve_periodic
 from tests.test_temporal_fe import fourier_collocation
 
 LOCK, A, CHORD = 6.34, 5.73, 0.08
@@ -29,18 +29,9 @@ CONTROLS = dict(collective=0.25, twist=-0.14, cyclic_cos=0.02, cyclic_sin=-0.08)
 INFLOW = 0.05
 
 
-class FixedInflow(InflowModel):
-    """A prescribed uniform λ: the momentum models' interface with a test-chosen value."""
-
-    def __init__(self, value):
-        self.state = None
-        self.value = value
-
-    def update(self, state):
-        self.state = state
-
-    def inflow(self, psi, r):
-        return np.full((np.size(psi), np.size(r)), self.value)
+def fixed_inflow(value):
+    """A prescribed uniform λ field (the momentum models' interface with a test-chosen value)."""
+    return lambda psi, r: np.full((np.size(psi), np.size(r)), value)
 
 
 def blade(scale, mu, nu, cutout, drag=False):
@@ -54,7 +45,7 @@ def blade(scale, mu, nu, cutout, drag=False):
         cd0=0.0095 if drag else 0.0,
         cd2=0.2 if drag else 0.0,
         advance_ratio=mu,
-        inflow=FixedInflow(scale * INFLOW),
+        inflow=fixed_inflow(scale * INFLOW),
         root_cutout=cutout,
         n_span=16,
         **controls,
@@ -185,8 +176,7 @@ def test_tfe_matches_shooting_with_drees_inflow_drag_and_precone():
     # r0 = 0.36 > μ: the loads are smooth in ψ. (With a reverse-flow region in the lifting span
     # the force is only piecewise smooth in ψ and both solvers converge slowly: measured
     # 1.7e-6 at 12 × 5 elements, 2.4e-7 at 24 × 5, and 10 s of shooting; docs/validation.md.)
-    inflow = DreesInflow()
-    inflow.update(InflowState(0.007, 0.35, 0.08))
+    inflow = DreesInflow().field(InflowState(0.007, 0.35, 0.08))
     model = RigidFlapBlade(
         flap_frequency=1.12,
         air_density=RHO,
@@ -219,6 +209,6 @@ def test_bad_flap_frequency_names_the_field():
             cd0=0.0,
             cd2=0.0,
             advance_ratio=0.1,
-            inflow=FixedInflow(0.05),
+            inflow=fixed_inflow(0.05),
             hinge_offset=0.1,
         )

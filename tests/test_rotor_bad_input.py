@@ -5,7 +5,7 @@ import copy
 import pytest
 
 from aeroelastic import RotorConfigError, load_rotor, rotor_from_dict
-from aeroelastic.rotor import DATA_DIR
+from aeroelastic.structure.rotor import DATA_DIR
 
 BASE = load_rotor("bo105").to_dict()
 

@@ -6,7 +6,7 @@ import math
 import pytest
 
 import aeroelastic
-from aeroelastic.rotor import DATA_DIR, SECTIONS, Rotor, load_rotor, rotor_from_dict
+from aeroelastic.structure.rotor import DATA_DIR, SECTIONS, Rotor, load_rotor, rotor_from_dict
 
 BO105 = load_rotor("bo105")
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aeroelastic.span_quadrature import SpanQuadrature
+from aeroelastic.response.span_quadrature import SpanQuadrature
 
 
 def test_weights_and_running_integral_exact_for_piecewise_polynomials():

@@ -2,7 +2,7 @@
 paper's numbers in the right places, and cross-checks between studies and against direct calls.
 
 The physics of each solution and optimisation is validated where it is computed
-(tests of aeroelastic.solve and aeroelastic.control); here the checks are that a study
+(tests of aeroelastic.trim.solve and aeroelastic.control.optimize); here the checks are that a study
 assembles the right cases, labels them, normalises them consistently, and resumes.
 """
 
@@ -15,15 +15,8 @@ import pytest
 import xarray as xr
 from matplotlib.figure import Figure
 
-from aeroelastic import plots
-from aeroelastic.control import optimize_stiffness
-from aeroelastic.devices import StiffnessSchedule
-from aeroelastic.executor import local_pool
-from aeroelastic.fe_convergence import fe_convergence
-from aeroelastic.flight import FlightCondition, SolverSettings
-from aeroelastic.netcdf_io import read_dataset, write_dataset
-from aeroelastic.rotor import load_rotor
-from aeroelastic.studies import (
+from aeroelastic.app import plots
+from aeroelastic.app.studies import (
     element_convergence_study,
     flap_lag_study,
     flap_mode_convergence_study,
@@ -32,8 +25,15 @@ from aeroelastic.studies import (
     single_device_drees_study,
     single_device_study,
 )
-from aeroelastic.studies.cases import PERTURBATION, QUICK_ITERATIONS, stack
-from aeroelastic.studies.convergence import CONVERGENCE_MODES
+from aeroelastic.app.studies.cases import PERTURBATION, QUICK_ITERATIONS, stack
+from aeroelastic.app.studies.convergence import CONVERGENCE_MODES
+from aeroelastic.control.optimize import optimize_stiffness
+from aeroelastic.executor import local_pool
+from aeroelastic.flight import FlightCondition, SolverSettings
+from aeroelastic.results.netcdf_io import read_dataset, write_dataset
+from aeroelastic.structure.devices import StiffnessSchedule
+from aeroelastic.structure.fe_convergence import fe_convergence
+from aeroelastic.structure.rotor import load_rotor
 
 #: Coarser than quick, to keep the module fast: 4 x order-4 time elements, 2 flap, 2 lag and 1
 #: torsion mode (the studies' logic does not depend on the resolution).

@@ -16,12 +16,12 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from aeroelastic.devices import StiffnessSchedule
+from aeroelastic.app.studies.cases import QUICK_SETTINGS, solve_case
+from aeroelastic.app.studies.runner import Case, canonical, case_path, run_study
 from aeroelastic.executor import SerialExecutor, local_pool
 from aeroelastic.flight import SolverSettings
-from aeroelastic.rotor import load_rotor
-from aeroelastic.studies.cases import QUICK_SETTINGS, solve_case
-from aeroelastic.studies.runner import Case, canonical, case_path, run_study
+from aeroelastic.structure.devices import StiffnessSchedule
+from aeroelastic.structure.rotor import load_rotor
 
 SERIAL = SerialExecutor()
 
@@ -122,10 +122,10 @@ def test_case_keys_are_stable_across_processes_and_change_with_every_input():
     }
     key = Case("c", solve_case, base).key
     code = (
-        "from aeroelastic.devices import StiffnessSchedule;"
-        "from aeroelastic.rotor import load_rotor;"
-        "from aeroelastic.studies.cases import QUICK_SETTINGS, solve_case;"
-        "from aeroelastic.studies.runner import Case;"
+        "from aeroelastic.structure.devices import StiffnessSchedule;"
+        "from aeroelastic.structure.rotor import load_rotor;"
+        "from aeroelastic.app.studies.cases import QUICK_SETTINGS, solve_case;"
+        "from aeroelastic.app.studies.runner import Case;"
         "s = StiffnessSchedule.from_amplitude_phase({'flap': {2: (0.184, 44.4)}});"
         "print(Case('c', solve_case, {'rotor': load_rotor('bo105').to_dict(), 'mu': 0.3,"
         " 'inflow': 'drees', 'settings': QUICK_SETTINGS, 'stiffness': s}).key)"

@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 
 from aeroelastic.errors import ResponseConvergenceError
-from aeroelastic.temporal_fe import (
+from aeroelastic.reference.time_marching import shoot_periodic
+from aeroelastic.response.temporal_fe import (
     SecondOrderSystem,
     TemporalMesh,
     lagrange_basis,
     lobatto_nodes,
     solve_periodic,
 )
-from aeroelastic.time_marching import shoot_periodic
 
 LOCK, MU, NU = 6.34, 0.3, 1.15
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from aeroelastic.errors import ResponseConvergenceError
-from aeroelastic.temporal_fe import SecondOrderSystem
-from aeroelastic.time_marching import march_to_periodic, shoot_periodic
+from aeroelastic.reference.time_marching import march_to_periodic, shoot_periodic
+from aeroelastic.response.temporal_fe import SecondOrderSystem
 from tests.test_temporal_fe import (
     flap_damping,
     flap_forcing,

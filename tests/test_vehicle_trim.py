@@ -4,8 +4,13 @@ import numpy as np
 import pytest
 
 from aeroelastic.errors import TrimError
-from aeroelastic.trim import newton_trim
-from aeroelastic.vehicle import TailRotor, Vehicle, equilibrium_residual, free_stream_in_hub_frame
+from aeroelastic.trim.newton import newton_trim
+from aeroelastic.trim.vehicle import (
+    TailRotor,
+    Vehicle,
+    equilibrium_residual,
+    free_stream_in_hub_frame,
+)
 
 TAIL = TailRotor(
     radius=0.2, solidity=0.15, lift_curve_slope=6.0, speed_ratio=5.0, position=(1.2, 0.2)

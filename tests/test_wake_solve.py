@@ -7,20 +7,16 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from wake import (
-    MomentumInflowError,
-    WakeConvergenceError,
-    WakeInputError,
-    WakeSettings,
-    glauert_inflow,
-    solve_wake,
-)
+from aeroelastic.aero.momentum import glauert_induced_inflow
+from wake import WakeConvergenceError, WakeInputError, WakeSettings, solve_wake
 from wake.blade_vortices import span_edges
 from wake.lattice import landgrebe_coefficients, landgrebe_trajectory
 
 N_BLADES = 4
 R_STATIONS = np.linspace(0.05, 0.99, 30)
 MU, ALPHA, CT_FF, CT_HOVER = 0.3, np.radians(5.0), 0.007, 0.005
+#: The starting wake's momentum inflow, as the aeroelastic adapter gives it.
+LAMBDA_FF, LAMBDA_HOVER = glauert_induced_inflow(CT_FF, MU, ALPHA), np.sqrt(CT_HOVER / 2)
 
 
 def uniform_circulation(ct, n_psi=1):
@@ -58,6 +54,7 @@ def forward_flight(dpsi=10.0, turns=3):
         mu=MU,
         alpha_disk=ALPHA,
         ct=CT_FF,
+        momentum_inflow=LAMBDA_FF,
         gamma_bound=uniform_circulation(CT_FF, 36),
     )
 
@@ -71,6 +68,7 @@ def hover():
         mu=0.0,
         alpha_disk=0.0,
         ct=CT_HOVER,
+        momentum_inflow=LAMBDA_HOVER,
         gamma_bound=uniform_circulation(CT_HOVER),
         psi_blade=np.radians(np.arange(0.0, 360.0, 10.0)),
     )
@@ -182,6 +180,7 @@ def test_warm_start_converges_at_once(cruise):
         mu=MU,
         alpha_disk=ALPHA,
         ct=CT_FF,
+        momentum_inflow=LAMBDA_FF,
         gamma_bound=uniform_circulation(CT_FF, 36),
         initial=cruise,
     )
@@ -193,6 +192,7 @@ def test_warm_start_converges_at_once(cruise):
 def test_non_convergence_and_divergence_raise_with_history():
     gamma = uniform_circulation(CT_FF, 12)
     kwargs = dict(n_blades=N_BLADES, mu=MU, alpha_disk=ALPHA, ct=CT_FF, gamma_bound=gamma)
+    kwargs["momentum_inflow"] = LAMBDA_FF
     short = WakeSettings(
         dpsi_deg=30.0, n_free_turns=1, max_iterations=2, tolerance=1e-9, progress=False
     )
@@ -211,6 +211,7 @@ def test_backends_agree_on_a_wake():
     # few relaxation iterations (1e-9 relative is far above it and far below any physics).
     gamma = uniform_circulation(CT_FF, 12)
     kwargs = dict(n_blades=2, mu=MU, alpha_disk=ALPHA, ct=CT_FF, gamma_bound=gamma)
+    kwargs["momentum_inflow"] = LAMBDA_FF
     runs = [
         solve_wake(
             WakeSettings(dpsi_deg=30.0, n_free_turns=1, backend=b, tolerance=0.01, progress=False),
@@ -242,22 +243,6 @@ def test_dataset_has_units_long_names_and_shapes(cruise):
     np.testing.assert_allclose(tips.sel(xyz="x"), expected_x, atol=1e-14)
 
 
-def test_glauert_inflow():
-    # Hover: √(C_T/2) exactly; forward flight: the root satisfies the momentum equation, and at
-    # high μ tends to C_T/(2μ).
-    assert glauert_inflow(0.005, 0.0, 0.0) == pytest.approx(0.05, rel=1e-12)
-    lam = glauert_inflow(0.007, 0.3, 0.1)
-    assert lam == pytest.approx(0.007 / (2 * np.hypot(0.3, lam + 0.3 * np.tan(0.1))), rel=1e-12)
-    assert glauert_inflow(0.007, 0.9, 0.0) == pytest.approx(0.007 / 1.8, rel=1e-3)
-    # negative thrust: the same magnitude, upward (the trim's Newton steps can pass C_T < 0)
-    assert glauert_inflow(-0.005, 0.0, 0.0) == pytest.approx(-0.05, rel=1e-12)
-    with pytest.raises(WakeInputError, match=r"ct = 0\.2"):
-        glauert_inflow(0.2, 0.3, 0.0)
-    with pytest.raises(MomentumInflowError) as info:
-        glauert_inflow(0.007, 0.1, 0.0, max_iterations=1)
-    assert info.value.iterations == 1 and len(info.value.residual_history) == 1
-
-
 @pytest.mark.parametrize(
     ("field", "value"),
     [
@@ -282,9 +267,15 @@ def test_settings_reject_bad_values_naming_the_field(field, value):
 def test_solve_rejects_bad_inputs_naming_them():
     settings = WakeSettings(dpsi_deg=30.0, n_free_turns=1, progress=False)
     good = dict(
-        n_blades=4, mu=0.3, alpha_disk=0.0, ct=0.007, gamma_bound=uniform_circulation(0.007)
+        n_blades=4,
+        mu=0.3,
+        alpha_disk=0.0,
+        ct=0.007,
+        momentum_inflow=glauert_induced_inflow(0.007, 0.3, 0.0),
+        gamma_bound=uniform_circulation(0.007),
     )
-    for field, value in (("mu", -0.1), ("ct", 0.2), ("alpha_disk", 1.0), ("n_blades", 5)):
+    bad = (("mu", -0.1), ("ct", 0.2), ("alpha_disk", 1.0), ("n_blades", 5), ("momentum_inflow", -1))
+    for field, value in bad:
         with pytest.raises(WakeInputError, match=field):
             solve_wake(settings, **{**good, field: value})
     with pytest.raises(WakeInputError, match="gamma_bound"):
@@ -304,6 +295,7 @@ def test_progress_bar_and_netcdf_round_trip(tmp_path, capsys):
         mu=MU,
         alpha_disk=ALPHA,
         ct=CT_FF,
+        momentum_inflow=LAMBDA_FF,
         gamma_bound=uniform_circulation(CT_FF, 12),
     )
     assert "wake relaxation" in capsys.readouterr().err
@@ -324,10 +316,7 @@ def test_marker_strength_is_zero_before_the_roll_up(cruise):
 
 def test_wake_errors_pickle_back_from_a_worker():
     # a worker process sends its exception to the parent by pickling it
-    for error in (
-        WakeConvergenceError("relaxation stalled", 3, [1e-2, 2e-2, 3e-2], 1e-3, [0.1]),
-        MomentumInflowError("no momentum solution", 2, [0.5, 0.4]),
-    ):
-        again = pickle.loads(pickle.dumps(error))
-        assert type(again) is type(error) and str(again) == str(error)
-        assert again.residual_history == error.residual_history
+    error = WakeConvergenceError("relaxation stalled", 3, [1e-2, 2e-2, 3e-2], 1e-3, [0.1])
+    again = pickle.loads(pickle.dumps(error))
+    assert type(again) is type(error) and str(again) == str(error)
+    assert again.residual_history == error.residual_history

@@ -9,18 +9,16 @@ Public API
 - :func:`induced_velocity` — velocity of straight vortex segments at points (Taichi or NumPy).
 - :class:`WakeSettings` — validated settings of the free wake.
 - :func:`solve_wake` — relaxed tip-vortex wake and the inflow λ(ψ, r) at the blade, as a Dataset.
-- :func:`glauert_inflow` — uniform momentum-theory inflow.
-- :class:`WakeInputError`, :class:`WakeConvergenceError`, :class:`MomentumInflowError`.
+- :class:`WakeInputError`, :class:`WakeConvergenceError`.
 """
 
 import importlib
 
-from wake.errors import MomentumInflowError, WakeConvergenceError, WakeInputError
-from wake.inflow import glauert_inflow
+from wake.errors import WakeConvergenceError, WakeInputError
 from wake.settings import WakeSettings
 
-# The Taichi-backed parts load on first use (PEP 562), so that the momentum inflow, the settings
-# and the errors import without Taichi (whose import takes about a second and prints a banner).
+# The Taichi-backed parts load on first use (PEP 562), so that the settings and the errors
+# import without Taichi (whose import takes about a second and prints a banner).
 _LAZY = {"induced_velocity": "wake.biot_savart", "solve_wake": "wake.solve"}
 
 
@@ -31,11 +29,9 @@ def __getattr__(name):
 
 
 __all__ = [
-    "MomentumInflowError",
     "WakeConvergenceError",
     "WakeInputError",
     "WakeSettings",
-    "glauert_inflow",
     "induced_velocity",
     "solve_wake",
 ]

@@ -73,27 +73,3 @@ class WakeConvergenceError(RuntimeError):
         # rebuilt from the constructor's arguments, so that it pickles back from a worker
         args = (self._message, self.iterations, self.residual_history, self.tolerance)
         return type(self), (*args, self.inflow_history), self.__dict__
-
-
-class MomentumInflowError(RuntimeError):
-    """Glauert's momentum-theory iteration did not converge (no solution, or too few steps).
-
-    Parameters
-    ----------
-    message : str
-        What happened, with C_T, μ and α_d.
-    iterations : int
-        Newton iterations performed.
-    residual_history : sequence of float
-        |Residual| of the momentum equation after each iteration (units of ΩR), oldest first.
-    """
-
-    def __init__(self, message, iterations, residual_history):
-        self.iterations = int(iterations)
-        self.residual_history = [float(r) for r in residual_history]
-        self._message = message
-        tail = ", ".join(f"{r:.3e}" for r in self.residual_history[-5:])
-        super().__init__(f"{message} (after {self.iterations} iterations; last residuals: {tail})")
-
-    def __reduce__(self):
-        return type(self), (self._message, self.iterations, self.residual_history), self.__dict__

@@ -9,7 +9,7 @@ from wake.biot_savart import evaluate_batched
 from wake.blade_vortices import blade_vortex_segments, peak_circulation, span_edges
 from wake.core import squire_core_radius
 from wake.errors import WakeInputError, check_range
-from wake.inflow import free_stream, glauert_inflow, station_points, to_blade_grid
+from wake.inflow import free_stream, station_points, to_blade_grid
 from wake.lattice import WakeLattice, landgrebe_wake, rigid_wake
 from wake.relaxation import relax
 from wake.results import wake_dataset
@@ -108,6 +108,7 @@ def solve_wake(
     mu,
     alpha_disk,
     ct,
+    momentum_inflow,
     gamma_bound,
     r_stations=None,
     psi_blade=None,
@@ -131,6 +132,11 @@ def solve_wake(
         z up), total inflow λ = λ_i + μ tan α_d. [−π/6, π/6].
     ct : float
         Thrust coefficient (prescribed starting wake and the near-wake convection), [0, 0.05].
+    momentum_inflow : float
+        Uniform induced inflow λ_i of momentum theory at ``ct``, ``mu``, ``alpha_disk`` (ΩR,
+        positive down; e.g. ``aeroelastic.aero.momentum.glauert_induced_inflow``): the
+        convection of the starting wake and the scale of the inflow's convergence test.
+        [0, 0.5].
     gamma_bound : xarray.DataArray, dims ("psi", "r")
         Bound circulation Γ(ψ, r) of a blade at azimuth ψ (rad, increasing in [0, 2π)), at
         stations r (units of R, increasing, below the release radius), units of ΩR².
@@ -162,10 +168,11 @@ def solve_wake(
     check_range("ct", ct, 0.0, 0.05)
     check_range("solidity", solidity, 0.0, 1.0, low_open=True)
     check_range("twist_deg", twist_deg, -30.0, 30.0)
+    check_range("momentum_inflow", momentum_inflow, 0.0, 0.5)
     if not isinstance(n_blades, int | np.integer) or n_blades < 1:
         raise WakeInputError(f"n_blades = {n_blades!r} must be a positive integer")
     v_inf = free_stream(mu, alpha_disk)
-    lam_mom = glauert_inflow(ct, mu, alpha_disk)
+    lam_mom = float(momentum_inflow)
     convection = v_inf - np.array([0.0, 0.0, lam_mom])
     lattice = WakeLattice.from_settings(settings, n_blades, float(np.linalg.norm(convection)))
     psi_gamma, r_gamma, gamma = _bound_circulation(gamma_bound)

@@ -1,0 +1,476 @@
+"""The ``rotorvib`` command line.
+
+Each subcommand is one function decorated with :func:`command`: it receives its argparse
+sub-parser, declares its options and returns the function that runs it (taking the parsed
+arguments, returning the exit status). Adding ``solve``, ``optimize`` or ``reproduce`` is adding
+one such function. Invalid input (an :class:`InputError`, e.g. a bad rotor file) is printed as
+one line on stderr and exits with status 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from aeroelastic.errors import InputError
+
+#: Registered subcommands: name -> (help text, configure function).
+COMMANDS = {}
+
+#: Exit status of invalid input.
+EXIT_BAD_INPUT = 2
+
+
+def command(name, help):
+    """Register ``configure(parser) -> run(args) -> int`` as the subcommand ``name``."""
+
+    def register(configure):
+        COMMANDS[name] = (help, configure)
+        return configure
+
+    return register
+
+
+def _positive_int(text):
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected an integer >= 1")
+    return value
+
+
+def _add_rotor_argument(parser):
+    parser.add_argument(
+        "--rotor", default="bo105", help="packaged rotor name or path to a rotor TOML file"
+    )
+
+
+@command("modes", help="rotating natural frequencies and mode shapes of the blade")
+def modes_command(parser):
+    _add_rotor_argument(parser)
+    parser.add_argument("--elements", type=_positive_int, default=5, help="number of elements")
+    parser.add_argument("--out", help="write the modes dataset to this netCDF file")
+
+    def run(args):
+        from aeroelastic.results.netcdf_io import write_dataset
+        from aeroelastic.structure.modes import natural_modes
+        from aeroelastic.structure.rotor import load_rotor
+
+        if args.out and not Path(args.out).resolve().parent.is_dir():
+            parser.error(f"--out {args.out}: the directory does not exist")
+        rotor = load_rotor(args.rotor)
+        try:
+            ds = natural_modes(rotor, n_elements=args.elements)
+        except ValueError as exc:  # a mesh too coarse for the required nodes
+            parser.error(f"--elements {args.elements}: {exc}")
+        print(_modes_table(ds, rotor))
+        if args.out:
+            write_dataset(ds, args.out)
+            print(f"wrote {args.out}")
+        return 0
+
+    return run
+
+
+def _modes_table(ds, rotor):
+    """Text table of the frequencies, with Table 1 and the % difference for the bo105 rotor."""
+    from aeroelastic.app.paper import table1_frequencies
+
+    table1 = table1_frequencies()
+    compare = rotor.name == "bo105"
+    head = f"{'mode':<11}{'1/rev':>9}{'Hz':>9}"
+    head += f"{'Table 1':>10}{'diff %':>9}" if compare else ""
+    lines = [f"{rotor.name}: {ds.attrs['n_elements']} elements", head]
+    for label, f, hz in zip(
+        ds.label.values, ds.frequency.values, ds.frequency_hz.values, strict=True
+    ):
+        line = f"{label:<11}{f:9.4f}{hz:9.3f}"
+        if compare and label in table1:
+            ref = table1[label]
+            line += f"{ref:10.3f}{100 * (f / ref - 1):9.3f}"
+        lines.append(line)
+    return "\n".join(lines)
+
+
+def _modes_counts(text):
+    """Parse "flap=4,lag=4,torsion=2" into a dict of mode counts."""
+    try:
+        counts = {k.strip(): int(v) for k, v in (item.split("=") for item in text.split(","))}
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: expected kind=count pairs, e.g. flap=4,lag=4,torsion=2"
+        ) from None
+    return counts
+
+
+@command("solve", help="trimmed periodic aeroelastic solution and its N_b/rev hub loads")
+def solve_command(parser):
+    from aeroelastic.aero.inflow import INFLOW_MODELS
+
+    _add_rotor_argument(parser)
+    parser.add_argument("--mu", type=float, required=True, help="advance ratio, 0 to 0.5")
+    parser.add_argument("--inflow", choices=sorted(INFLOW_MODELS), default="drees")
+    parser.add_argument("--stiffness", help="device stiffness schedule file (TOML)")
+    parser.add_argument(
+        "--modes",
+        type=_modes_counts,
+        default=None,
+        help="modes per kind, e.g. flap=4,lag=4,torsion=2",
+    )
+    parser.add_argument("--elements", type=_positive_int, default=5, help="blade finite elements")
+    parser.add_argument("--out", help="write the solution dataset to this netCDF file")
+
+    def run(args):
+        from aeroelastic.flight import FlightCondition, SolverSettings
+        from aeroelastic.results.netcdf_io import write_dataset
+        from aeroelastic.structure.schedule_file import read_schedule
+        from aeroelastic.trim.solve import solve
+
+        if args.out and not Path(args.out).resolve().parent.is_dir():
+            parser.error(f"--out {args.out}: the directory does not exist")
+        try:
+            flight = FlightCondition(mu=args.mu)
+            overrides = {} if args.modes is None else {"modes": tuple(args.modes.items())}
+            settings = SolverSettings(n_elements=args.elements, **overrides)
+        except ValueError as exc:
+            parser.error(str(exc))
+        schedule = read_schedule(args.stiffness) if args.stiffness else None
+        ds = solve(
+            args.rotor,
+            flight,
+            inflow=args.inflow,
+            stiffness=schedule,
+            settings=settings,
+            progress=True,
+        )
+        print(_solution_report(ds))
+        if args.out:
+            write_dataset(ds, args.out)
+            print(f"wrote {args.out}")
+        return 0
+
+    return run
+
+
+def _solution_report(ds):
+    """Text report of a solution: controls, and the N_b/rev hub loads beside the paper's."""
+    from aeroelastic.app.paper import paper_hub_vibration
+
+    lines = [
+        f"{ds.attrs['rotor']}: mu = {ds.attrs['mu']}, {ds.attrs['inflow_model']} inflow, modes "
+        f"{ds.attrs['settings_modes']}; trimmed in {ds.sizes['trim_iteration'] - 1} iterations "
+        f"(residual {float(ds.trim_residual[-1]):.1e} of the weight)",
+        "",
+        f"{'control':<10}{'deg':>9}",
+    ]
+    lines += [
+        f"{c:<10}{v:9.3f}" for c, v in zip(ds.control.values, ds.controls.values, strict=True)
+    ]
+    paper = paper_hub_vibration(ds.attrs["mu"], ds.attrs["inflow_model"])
+    nb = ds.attrs["n_blades"]
+    head = f"{'hub ' + str(nb) + '/rev':<11}{'%':>8}{'lb, ft lb':>12}"
+    head += f"{'paper %':>10}" if paper else ""
+    lines += ["", head]
+    for c, pct, amp, unit in zip(
+        ds.component.values,
+        ds.hub_vibration.values,
+        ds.hub_vibration_amplitude.values,
+        ds.component_units.values,
+        strict=True,
+    ):
+        line = f"{c:<11}{pct:8.3f}{amp:10.1f} {unit:<5}"
+        if paper:
+            line += f"{paper['percent'][c]:8.3f}"
+        lines.append(line)
+    steady = f"Fz0 = {float(ds.Fz0):.0f} lb, Mz0 = {float(ds.Mz0):.0f} ft lb"
+    if paper:
+        steady += (
+            f" (paper {paper['table']}: Fz0 = {paper['Fz0_lb']:.0f} lb, "
+            f"Mz0 = {paper['Mz0_ftlb']:.0f} ft lb)"
+        )
+    lines += [steady]
+    return "\n".join(lines + _root_load_report(ds))
+
+
+def _root_load_report(ds):
+    """Lines of the 1–5/rev blade root-load amplitudes (1e4 × nondimensional) beside Table 2b.
+
+    Table 2b's printed numbers behave as 1e4 × the nondimensional loads (see the units note in
+    ``paper_tables.toml``) and carry signs that its text does not define: the ratios between
+    harmonics are what compares, so each row also gives the n/rev amplitude over the 1/rev.
+    """
+    import numpy as np
+
+    from aeroelastic.app.paper import paper_tables
+
+    harmonics = [n for n in range(1, 6) if n in ds.harmonic.values]
+    nd = ds.root_loads_nd.sel(harmonic=harmonics)
+    ours = 1e4 * np.hypot(nd.sel(part="cos"), nd.sel(part="sin"))
+    paper = None
+    if abs(ds.attrs["mu"] - 0.30) < 1e-9 and ds.attrs["inflow_model"] == "free-wake":
+        paper = paper_tables()["table2b"]
+    head = f"{'root load':<10}{'':<7}" + "".join(f"{f'{n}/rev':>9}" for n in harmonics)
+    lines = [
+        "",
+        "blade root loads, amplitude x 1e4 (m0 Omega^2 R^2 forces, m0 Omega^2 R^3 moments)",
+    ]
+    lines += [head + f"{'  n/rev over 1/rev':<20}"]
+    for c in ds.root_component.values:
+        rows = [("ours", ours.sel(root_component=c).values)]
+        if paper is not None:
+            rows.append(("T.2b", np.abs(np.asarray(paper[c], dtype=float))[: len(harmonics)]))
+        for label, values in rows:
+            ratio = " ".join(f"{v / values[0]:.2f}" for v in values[1:]) if values[0] else "-"
+            name = c if label == "ours" else ""
+            lines.append(
+                f"{name:<10}{label:<7}" + "".join(f"{v:9.2f}" for v in values) + f"  {ratio}"
+            )
+    if paper is not None:
+        lines.append(
+            "Table 2b: |printed value| (its units note: paper_tables.toml); compare the ratios"
+        )
+    return lines
+
+
+def _int_list(text):
+    """Parse "2,3" into a list of integers."""
+    try:
+        return [int(item) for item in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected integers, e.g. 2,3") from None
+
+
+def _bounds_pair(text):
+    """Parse "LO,HI" into two floats."""
+    try:
+        lo, hi = (float(item) for item in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected LO,HI, e.g. 0.35,1.6") from None
+    return lo, hi
+
+
+@command("optimize", help="optimal multicyclic device stiffness for minimum N_b/rev hub loads")
+def optimize_command(parser):
+    from aeroelastic.aero.inflow import INFLOW_MODELS
+
+    _add_rotor_argument(parser)
+    parser.add_argument("--mu", type=float, required=True, help="advance ratio, 0 to 0.5")
+    parser.add_argument("--inflow", choices=sorted(INFLOW_MODELS), default="drees")
+    parser.add_argument(
+        "--devices", default="flap,lag", help="controlled devices, e.g. flap,lag (default)"
+    )
+    parser.add_argument(
+        "--harmonics",
+        type=_int_list,
+        default=None,
+        help="stiffness harmonics of every device (default: the paper's, 2,3 for flap and lag, "
+        "3,4 for torsion)",
+    )
+    parser.add_argument(
+        "--input-weight", type=float, default=1.0, help="the paper's W_k (W_k = W I; default 1)"
+    )
+    parser.add_argument(
+        "--bounds",
+        type=_bounds_pair,
+        default=None,
+        help="keep K(psi)/Kbar within LO,HI (fractions of Kbar, e.g. 0.35,1.6)",
+    )
+    parser.add_argument("--iterations", type=_positive_int, default=3, help="control updates")
+    parser.add_argument(
+        "--workers", type=_positive_int, default=None, help="worker processes (default: all cores)"
+    )
+    parser.add_argument("--out", help="write the control dataset to this netCDF file")
+
+    def run(args):
+        from aeroelastic.control.optimize import optimize_stiffness
+        from aeroelastic.executor import SerialExecutor, local_pool
+        from aeroelastic.flight import FlightCondition
+        from aeroelastic.results.netcdf_io import write_dataset
+
+        if args.out and not Path(args.out).resolve().parent.is_dir():
+            parser.error(f"--out {args.out}: the directory does not exist")
+        try:
+            flight = FlightCondition(mu=args.mu)
+        except ValueError as exc:
+            parser.error(str(exc))
+        paper_harmonics = {"flap": [2, 3], "lag": [2, 3], "torsion": [3, 4]}
+        devices = [d.strip() for d in args.devices.split(",")]
+        inputs = {d: args.harmonics or paper_harmonics.get(d, []) for d in devices}
+        executor = None
+        if args.workers is not None:
+            executor = SerialExecutor() if args.workers == 1 else local_pool(args.workers)
+        try:
+            ds = optimize_stiffness(
+                args.rotor,
+                flight,
+                inputs=inputs,
+                inflow=args.inflow,
+                input_weight=args.input_weight,
+                bounds=args.bounds,
+                iterations=args.iterations,
+                executor=executor,
+                progress=True,
+            )
+        finally:
+            if executor is not None:
+                executor.shutdown()
+        print(_optimize_report(ds))
+        if args.out:
+            write_dataset(ds, args.out)
+            print(f"wrote {args.out}")
+        return 0
+
+    return run
+
+
+def _paper_optimum(devices, mu):
+    """The paper's optimal-input table for these devices at this μ (Tables 3, 4, 6), or None."""
+    from aeroelastic.app.paper import paper_tables
+
+    names = {("flap",): "table3", ("lag",): "table4", ("flap", "lag"): "table6"}
+    if abs(mu - 0.30) > 1e-9 or tuple(devices) not in names:
+        return None
+    key = names[tuple(devices)]
+    table = paper_tables()[key]
+    prefix = (lambda d: "") if len(devices) == 1 else (lambda d: f"{d}_")
+    inputs = {
+        (d, int(n)): (amp, table[f"{prefix(d)}phase_deg"][n])
+        for d in devices
+        for n, amp in table[f"{prefix(d)}amplitude_pct"].items()
+    }
+    return {
+        "table": f"Table {key[5:]}",
+        "J_z": table["J_z"],
+        "inputs": inputs,
+        "hub_change": table.get("hub_change_pct", {}),
+        "range": table.get("stiffness_range_pct"),
+    }
+
+
+def _optimize_report(ds):
+    """Text report: optimal inputs beside the paper's table, J per iteration, hub loads."""
+    import numpy as np
+
+    devices = list(ds.device.values)
+    paper = _paper_optimum(devices, ds.attrs["mu"])
+    status = "converged" if ds.attrs["converged"] else "iteration budget reached"
+    lines = [
+        f"{ds.attrs['rotor']}: mu = {ds.attrs['mu']}, {ds.attrs['inflow_model']} inflow, inputs "
+        f"{ds.attrs['inputs']}, W_k = {ds.attrs['input_weight_Wk']}, bounds "
+        f"{ds.attrs['bounds']}; {ds.attrs['iterations_run']} iterations ({status})",
+    ]
+    if paper:
+        lines.append(f"paper: {paper['table']} (free wake, mu = 0.3)")
+    head = f"{'device':<9}{'harmonic':>9}{'ampl. %':>10}{'phase deg':>11}"
+    head += f"{'paper %':>10}{'paper deg':>11}" if paper else ""
+    lines += ["", head]
+    for d in devices:
+        for n in ds.device_harmonic.values:
+            amp = float(ds.amplitude.sel(device=d, device_harmonic=n))
+            if np.isnan(amp):
+                continue
+            line = f"{d:<9}{f'{n}/rev':>9}{amp:10.1f}"
+            line += f"{float(ds.phase.sel(device=d, device_harmonic=n)):11.1f}"
+            if paper and (d, int(n)) in paper["inputs"]:
+                p_amp, p_phase = paper["inputs"][(d, int(n))]
+                line += f"{p_amp:10.1f}{p_phase:11.1f}"
+            lines.append(line)
+    lines += ["", f"{'iteration':<10}{'J_z':>9}{'J_u':>9}{'J_z linear':>12}"]
+    lines += [
+        f"{int(k):<10}{jz:9.2f}{ju:9.2f}{jp:12.2f}"
+        for k, jz, ju, jp in zip(
+            ds.iteration.values,
+            ds.J_z.values,
+            ds.J_u.values,
+            ds.J_z_predicted.values,
+            strict=True,
+        )
+    ]
+    if paper:
+        lines.append(f"paper {paper['table']}: J_z = {paper['J_z']}")
+    nb = ds.attrs["n_blades"]
+    head = f"{'hub ' + str(nb) + '/rev':<11}{'base %':>9}{'ctrl %':>9}{'change %':>10}"
+    lines += ["", head + (f"{'paper %':>9}" if paper else "")]
+    for c in ds.component.values:
+        line = f"{c:<11}{float(ds.hub_vibration_baseline.sel(component=c)):9.3f}"
+        line += f"{float(ds.hub_vibration_controlled.sel(component=c)):9.3f}"
+        line += f"{float(ds.hub_vibration_change.sel(component=c)):10.1f}"
+        if paper and c in paper["hub_change"]:
+            line += f"{paper['hub_change'][c]:9.0f}"
+        lines.append(line)
+    lines.append("")
+    for d in devices:
+        line = (
+            f"K(psi)/Kbar of the {d} device: {float(ds.stiffness_min.sel(device=d)):.1f} to "
+            f"{float(ds.stiffness_max.sel(device=d)):.1f} %"
+        )
+        if paper and paper["range"] and len(devices) == 1:
+            line += f" (paper: {paper['range'][0]} to {paper['range'][1]} %)"
+        lines.append(line)
+    return "\n".join(lines)
+
+
+@command("reproduce", help="run the paper's studies; write netCDF, figures and report.md")
+def reproduce_command(parser):
+    from aeroelastic.aero.inflow import INFLOW_MODELS
+
+    parser.add_argument("--quick", action="store_true", help="reduced resolution (minutes)")
+    parser.add_argument(
+        "--inflow",
+        choices=sorted(INFLOW_MODELS),
+        default="free-wake",
+        help="inflow of the mu = 0.3 studies (default: the paper's free wake)",
+    )
+    parser.add_argument("--out", required=True, help="output directory (a rerun resumes there)")
+    parser.add_argument(
+        "--workers", type=_positive_int, default=None, help="worker processes (default: all cores)"
+    )
+    parser.add_argument(
+        "--studies", default=None, help="comma-separated subset of the studies (default: all)"
+    )
+
+    def run(args):
+        from aeroelastic.app.reproduce import STUDIES, inflow_note, reproduce
+
+        names = None if args.studies is None else [n.strip() for n in args.studies.split(",")]
+        unknown = sorted(set(names or ()) - set(STUDIES))
+        if unknown:
+            parser.error(f"--studies {args.studies}: unknown {unknown}; allowed {list(STUDIES)}")
+        print(f"rotorvib reproduce: {inflow_note(args.inflow)}")
+        outcomes = reproduce(
+            args.out, quick=args.quick, inflow=args.inflow, workers=args.workers, names=names
+        )
+        for o in outcomes:
+            status = f"FAILED: {o.error}" if o.error else "ok"
+            print(f"{o.study.name:<24}{o.seconds:8.1f} s  {status}")
+        print(f"wrote {Path(args.out) / 'report.md'}")
+        return 1 if any(o.error for o in outcomes) else 0
+
+    return run
+
+
+def build_parser():
+    """The argument parser with every registered subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="rotorvib",
+        description="Rotor aeroelastic analysis with controllable-stiffness devices",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, (help_text, configure) in COMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        p.set_defaults(run=configure(p))
+    return parser
+
+
+def main(argv=None):
+    """Entry point of the ``rotorvib`` console script; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except InputError as exc:
+        print(f"rotorvib {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,237 @@
+"""The paper's tables beside ours: one function per table or figure of Sec. IV.
+
+Each takes a study dataset (:mod:`aeroelastic.app.studies`, or the baseline solution) and returns a
+:class:`pandas.DataFrame` with our values, the paper's (:func:`aeroelastic.app.paper.paper_tables`,
+already attached to the study datasets where the studies know them) and the differences. The
+notebooks show these frames; :mod:`aeroelastic.app.reproduce` writes them into ``report.md``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from aeroelastic.app import plots
+from aeroelastic.app.paper import paper_tables
+
+
+def _wrap_deg(angle):
+    """Angles wrapped to [-180, 180) deg."""
+    return (np.asarray(angle) + 180.0) % 360.0 - 180.0
+
+
+def table1_frequencies(ds):
+    """Table 1: rotating frequencies, ours with the fewest and most elements, beside the paper's.
+
+    ``ds`` from :func:`aeroelastic.app.studies.element_convergence_study`.
+    """
+    few, many = int(ds.n_elements.min()), int(ds.n_elements.max())
+    ours, fine = ds.frequency.sel(n_elements=few), ds.frequency.sel(n_elements=many)
+    return pd.DataFrame(
+        {
+            "paper [/rev]": ds.paper_frequency.values,
+            f"ours, {few} el. [/rev]": ours.values,
+            "difference [%]": 100.0 * (ours.values / ds.paper_frequency.values - 1.0),
+            f"ours, {many} el. [/rev]": fine.values,
+            f"{few} -> {many} el. [%]": 100.0 * (fine.values / ours.values - 1.0),
+        },
+        index=pd.Index(ds.label.values, name="mode"),
+    )
+
+
+def table2a_hub_vibration(ds):
+    """Table 2a: the baseline N_b/rev hub loads (% of F_z⁰ / M_z⁰) and F_z⁰, M_z⁰.
+
+    ``ds``: the solution of :func:`baseline_study`. The paper's values are its free-wake ones.
+    """
+    t = paper_tables()["table2a"]
+    rows = [str(c) for c in ds.component.values]
+    ours = [*list(ds.hub_vibration.values), float(ds.Fz0), float(ds.Mz0)]
+    paper = [t[c] for c in rows] + [t["Fz0_lb"], t["Mz0_ftlb"]]
+    units = ["%"] * len(rows) + ["lb", "ft lb"]
+    return _beside([*rows, "Fz0", "Mz0"], units, ours, paper, "quantity")
+
+
+def table2b_root_loads(ds):
+    """Table 2b: baseline blade root load harmonics 1–5, amplitudes ×10⁴ nondimensional.
+
+    The paper's footnote units are doubtful (``paper_tables.toml``): its numbers behave as
+    10⁴ × the nondimensional loads, and their signs carry no stated phase, so amplitudes are
+    compared, and the ratio ours/paper shows whether the harmonic content agrees.
+    """
+    t = paper_tables()["table2b"]
+    amp = np.hypot(ds.root_loads_nd.sel(part="cos"), ds.root_loads_nd.sel(part="sin"))
+    rows = []
+    for c in ds.root_component.values:
+        for n in t["harmonic"]:
+            ours = 1e4 * float(amp.sel(root_component=c, harmonic=n))
+            paper = abs(t[str(c)][t["harmonic"].index(n)])
+            rows.append((str(c), n, ours, paper, ours / paper))
+    return pd.DataFrame(
+        rows, columns=["load", "harmonic", "ours x1e4", "paper |value|", "ours / paper"]
+    ).set_index(["load", "harmonic"])
+
+
+def _beside(rows, units, ours, paper, index_name):
+    ours, paper = np.asarray(ours, float), np.asarray(paper, float)
+    return pd.DataFrame(
+        {
+            "units": units,
+            "ours": ours,
+            "paper": paper,
+            "difference [%]": 100.0 * (ours / paper - 1.0),
+        },
+        index=pd.Index(rows, name=index_name),
+    )
+
+
+def inputs_table(ds):
+    """Tables 3–6, A1: optimal stiffness amplitudes (% of K̄) and phases (deg), ours and the
+    paper's, per case, device and harmonic (the inputs each case has)."""
+    rows = []
+    for case in ds.case.values:
+        one = ds.sel(case=case)
+        for device in one.device.values:
+            for n in one.device_harmonic.values:
+                pick = {"device": device, "device_harmonic": n}
+                amp = float(one.amplitude.sel(pick))
+                if not np.isfinite(amp):
+                    continue
+                phase, p_amp = float(one.phase.sel(pick)), float(one.paper_amplitude.sel(pick))
+                p_phase = float(one.paper_phase.sel(pick))
+                rows.append(
+                    (
+                        str(case),
+                        str(device),
+                        int(n),
+                        amp,
+                        p_amp,
+                        amp - p_amp,
+                        phase,
+                        p_phase,
+                        float(_wrap_deg(phase - p_phase)),
+                    )
+                )
+    columns = [
+        "case",
+        "device",
+        "harmonic",
+        "amplitude [%]",
+        "paper [%]",
+        "diff [% pts]",
+        "phase [deg]",
+        "paper [deg]",
+        "diff [deg]",
+    ]
+    return pd.DataFrame(rows, columns=columns).set_index(["case", "device", "harmonic"])
+
+
+def hub_change_table(ds):
+    """Figs. 9, 11–14, Table A2: N_b/rev hub loads without and with the control, and the
+    change of each component beside the paper's (its table, or its text where it gives one)."""
+    rows = []
+    for case in ds.case.values:
+        one = ds.sel(case=case)
+        paper = plots._paper_change(one)  # the figures' own reading of the paper's change
+        for c in one.component.values:
+            p = np.nan if paper is None else float(paper.sel(component=c))
+            change = float(one.hub_vibration_change.sel(component=c))
+            rows.append(
+                (
+                    str(case),
+                    str(c),
+                    float(one.hub_vibration_baseline.sel(component=c)),
+                    float(one.hub_vibration_controlled.sel(component=c)),
+                    change,
+                    p,
+                    change - p,
+                )
+            )
+    columns = [
+        "case",
+        "component",
+        "baseline [%]",
+        "controlled [%]",
+        "change [%]",
+        "paper change [%]",
+        "diff [% pts]",
+    ]
+    return pd.DataFrame(rows, columns=columns).set_index(["case", "component"])
+
+
+def index_table(ds):
+    """J_z, J_u and the stiffness range of each case (Tables 3–6, Fig. 10), beside the paper."""
+    frame = pd.DataFrame(
+        {
+            "J_z": ds.J_z_final.values,
+            "paper J_z": ds.paper_J_z.values if "paper_J_z" in ds else np.nan,
+            "J_z reduction [%]": ds.J_z_reduction.values,
+            "J_u": ds.J_u_final.values,
+            "converged": ds.converged.values.astype(bool),
+        },
+        index=pd.Index([str(c) for c in ds.case.values], name="case"),
+    )
+    frame["paper reduction [%]"] = 100.0 - frame["paper J_z"]
+    for side in ("min", "max"):  # the range over the controlled devices
+        frame[f"K {side} [% Kbar]"] = getattr(ds[f"stiffness_{side}"], side)("device").values
+        name = f"paper_stiffness_{side}"
+        frame[f"paper K {side}"] = ds[name].values if name in ds else np.nan
+    return frame
+
+
+def root_load_table(ds):
+    """Table 7: change of the blade root load harmonics with the flap + lag optimum (%)."""
+    one = ds.isel(case=0)
+    frame = {}
+    for n in one.harmonic.values:
+        ours = one.root_load_change.sel(harmonic=n).values
+        paper = ds.paper_root_load_change.sel(harmonic=n).values
+        frame[f"{n}/rev ours"], frame[f"{n}/rev paper"] = ours, paper
+    return pd.DataFrame(frame, index=pd.Index(one.root_component.values, name="load"))
+
+
+def flap_mode_table(ds):
+    """Fig. 8: 4/rev hub loads (% of F_z⁰ / M_z⁰) for each number of flap modes, and the
+    largest change from the previous count (the paper: none beyond four flap modes).
+
+    The change is in % points of F_z⁰ / M_z⁰, not relative: a near-zero component (F_z with
+    the flap optimum) would make a relative change meaningless.
+    """
+    frame = ds.hub_vibration.to_pandas()
+    frame.index.name = "flap modes"
+    frame["max change from previous [% pts]"] = frame.diff().abs().max(axis=1)
+    return frame
+
+
+def flexure_table(ds):
+    """Figs. 15–17: J_z without and with the flap + lag optimum for each flexure stiffness.
+
+    The common J_z is 100 at the nominal rotor's baseline; the reduction is from each rotor's
+    own baseline, beside the paper's 25–35 % range.
+    """
+    lo, hi = paper_tables()["robustness"]["J_z_reduction_pct"]
+    columns = {
+        "J_z_baseline_common": "J_z uncontrolled",
+        "J_z_controlled_common": "J_z controlled",
+        "J_z_reduction": "reduction [%]",
+        "J_u_final": "J_u",
+    }
+    frame = ds[list(columns)].reset_coords(drop=True).to_dataframe().rename(columns=columns)
+    frame["paper reduction [%]"] = f"{lo}-{hi}"
+    return frame
+
+
+def forward_speed_table(ds):
+    """Fig. 18: J_z (100 at the μ = 0.30 baseline) without the control, and its reduction by
+    the flap + lag optimum, beside the paper's values read from its text."""
+    return pd.DataFrame(
+        {
+            "J_z uncontrolled": ds.J_z_baseline_common.values,
+            "paper uncontrolled": ds.paper_J_z_baseline.values,
+            "J_z controlled": ds.J_z_controlled_common.values,
+            "reduction [%]": ds.J_z_reduction.values,
+            "paper reduction [%]": ds.paper_J_z_reduction.values,
+            "J_u": ds.J_u_final.values,
+        },
+        index=pd.Index(ds.mu.values, name="mu"),
+    )

@@ -1,0 +1,242 @@
+"""The paper's figures from the study datasets (:mod:`aeroelastic.app.studies`), ours beside theirs.
+
+Each function takes a study dataset and returns a :class:`matplotlib.figure.Figure` (made
+without pyplot, so nothing global changes; notebooks display it, ``fig.savefig`` writes it).
+Where the paper gives a number (a table, or a value stated in its text), it is drawn beside
+ours in grey or as a dashed line.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+
+#: Colours of the uncontrolled and controlled rotor, and of the paper's values.
+BASELINE, CONTROLLED, PAPER = "tab:blue", "tab:orange", "0.55"
+
+
+def _label(da):
+    """Axis label from a variable's long_name and units."""
+    units = da.attrs.get("units", "")
+    return f"{da.attrs.get('long_name', da.name)}" + (
+        f" [{units}]" if units not in ("", "1") else ""
+    )
+
+
+def plot_frequency_convergence(ds):
+    """Fig. 5: rotating natural frequencies against the number of finite elements.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`aeroelastic.app.studies.element_convergence_study`.
+    """
+    fig = Figure(figsize=(7.0, 4.5), layout="constrained")
+    ax = fig.add_subplot()
+    markers = {"flap": "o", "lag": "s", "torsion": "^"}
+    for mode in ds.mode.values:
+        one = ds.sel(mode=mode)
+        kind = str(one.kind.values)
+        ax.plot(
+            ds.n_elements, one.frequency, marker=markers.get(kind, "x"), label=str(one.label.values)
+        )
+        if np.isfinite(one.paper_frequency):
+            ax.axhline(float(one.paper_frequency), color=PAPER, lw=0.8, ls="--")
+    ax.set_xlabel(_label(ds.n_elements))
+    ax.set_ylabel("frequency [/rev]")
+    ax.set_title("Rotating natural frequencies vs element count (dashed: paper's Table 1)")
+    ax.legend(ncol=2, fontsize="small")
+    return fig
+
+
+def plot_mode_shapes(ds, kind="flap"):
+    """Figs. 6 and 7: the mode shapes of one kind for each mesh, overlaid.
+
+    Shapes are signed so that the largest deflection is positive (an eigenvector's sign is
+    arbitrary, and may differ between meshes).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`aeroelastic.app.studies.element_convergence_study`.
+    kind : {"flap", "lag", "torsion"}
+    """
+    component = {"flap": "w", "lag": "v", "torsion": "phi"}[kind]
+    modes = [m for m in ds.mode.values if str(ds.kind.sel(mode=m).values) == kind]
+    fig = Figure(figsize=(3.2 * len(modes), 3.4), layout="constrained")
+    axes = fig.subplots(1, len(modes), squeeze=False)[0]
+    for ax, mode in zip(axes, modes, strict=True):
+        for n in ds.n_elements.values:
+            shape = ds[component].sel(mode=mode, n_elements=n).values
+            shape = shape * np.sign(shape[np.argmax(np.abs(shape))])
+            ax.plot(ds.r, shape, label=f"{n} elements")
+        ax.set_title(str(ds.label.sel(mode=mode).values))
+        ax.set_xlabel("r / R")
+    axes[0].set_ylabel(f"{component} [{ds[component].attrs['units']}], mass-normalised")
+    axes[-1].legend(fontsize="small")
+    return fig
+
+
+def plot_flap_mode_convergence(ds):
+    """Fig. 8: 4/rev hub loads against the number of flap modes, at a fixed flap input.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`aeroelastic.app.studies.flap_mode_convergence_study`.
+    """
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    for c in ds.component.values:
+        ax.plot(ds.n_modes, ds.hub_vibration.sel(component=c), marker="o", label=str(c))
+    ax.set_xlabel(_label(ds.n_modes))
+    ax.set_ylabel("4/rev hub load [% of Fz0 or Mz0]")
+    ax.set_xticks(ds.n_modes.values)
+    ax.set_title("Hub loads vs number of flap modes, fixed optimal flap input")
+    ax.legend(ncol=3, fontsize="small")
+    return fig
+
+
+def _paper_change(ds):
+    """The paper's % change per component, from its table amplitudes or its text."""
+    if "paper_hub_vibration_controlled" in ds:
+        return 100.0 * (ds.paper_hub_vibration_controlled / ds.paper_hub_vibration_baseline - 1.0)
+    return ds.get("paper_hub_vibration_change")
+
+
+def plot_hub_vibration_bars(ds, case):
+    """Figs. 9, 11, 12, 14 (and Table A2): N_b/rev hub loads without and with the control.
+
+    Left: the amplitudes, ours (and the paper's where its table gives them). Right: the change
+    of each component, ours beside the paper's where it states one.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From a study with a ``case`` dimension (single device, flap + lag, Tables A1/A2).
+    case : str
+        The case to draw.
+    """
+    one = ds.sel(case=case)
+    components = [str(c) for c in one.component.values]
+    x = np.arange(len(components))
+    fig = Figure(figsize=(10.0, 3.8), layout="constrained")
+    left, right = fig.subplots(1, 2)
+    series = [
+        (one.hub_vibration_baseline, {"color": BASELINE, "label": "baseline"}),
+        (one.hub_vibration_controlled, {"color": CONTROLLED, "label": "controlled"}),
+    ]
+    if "paper_hub_vibration_baseline" in one and "paper_hub_vibration_controlled" in one:
+        paper_style = {"alpha": 0.4, "hatch": "//"}
+        series += [
+            (
+                one.paper_hub_vibration_baseline,
+                {"color": BASELINE, "label": "paper baseline", **paper_style},
+            ),
+            (
+                one.paper_hub_vibration_controlled,
+                {"color": CONTROLLED, "label": "paper controlled", **paper_style},
+            ),
+        ]
+    width = 0.8 / len(series)
+    for k, (values, style) in enumerate(series):  # side by side, centred on each component
+        left.bar(x + (k - (len(series) - 1) / 2) * width, values, width, **style)
+    left.set_xticks(x, components)
+    left.set_ylabel("N_b/rev hub load [% of Fz0 or Mz0]")
+    left.legend(fontsize="small")
+    right.bar(x - 0.2, one.hub_vibration_change, 0.4, color=CONTROLLED, label="ours")
+    paper = _paper_change(one)
+    if paper is not None:
+        right.bar(x + 0.2, paper, 0.4, color=PAPER, label="paper")
+    right.axhline(0.0, color="k", lw=0.8)
+    right.set_xticks(x, components)
+    right.set_ylabel("change from the baseline [%]")
+    right.legend(fontsize="small")
+    fig.suptitle(f"Hub vibration, {case}: J_z = {float(one.J_z_final):.1f}")
+    return fig
+
+
+def plot_stiffness_history(ds, case):
+    """Fig. 10: the devices' stiffness K(ψ)/K̄ over one revolution with the optimal input.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From a study with a ``case`` dimension.
+    case : str
+    """
+    one = ds.sel(case=case)
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    for device in one.device.values:
+        k = one.stiffness_ratio.sel(device=device)
+        if np.all(np.isfinite(k)):
+            ax.plot(one.psi, k, label=f"{device} device")
+    for name in ("paper_stiffness_min", "paper_stiffness_max"):
+        if name in one and np.isfinite(one[name]):
+            ax.axhline(
+                float(one[name]),
+                color=PAPER,
+                ls="--",
+                lw=1.0,
+                label="paper's range" if name.endswith("min") else None,
+            )
+    ax.axhline(100.0, color="k", lw=0.6)
+    ax.set_xlabel("azimuth ψ [deg]")
+    ax.set_ylabel("K(ψ) [% of K̄]")
+    ax.set_xlim(0.0, 360.0)
+    ax.set_xticks(np.arange(0, 361, 90))
+    ax.set_title(f"Device stiffness over one revolution, {case}")
+    ax.legend(fontsize="small")
+    return fig
+
+
+def plot_jz_sweep(ds, stiffness=None):
+    """Figs. 15–18: J_z without and with the optimal control along a sweep.
+
+    J_z is on the sweep's common scale (100 at the nominal rotor's / the μ = 0.30 baseline);
+    the bar labels give each point's reduction from its own baseline, the paper's where it
+    states one.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`aeroelastic.app.studies.flexure_study` (then give ``stiffness``: "flap", "lag"
+        or "torsion", Figs. 15, 16, 17) or :func:`aeroelastic.app.studies.forward_speed_study`
+        (Fig. 18).
+    stiffness : str, optional
+    """
+    if "stiffness" in ds.dims:
+        if stiffness is None:
+            raise ValueError("stiffness: give 'flap', 'lag' or 'torsion' for a flexure sweep")
+        ds = ds.sel(stiffness=stiffness)
+        dim, title = "flexure_scale", f"flexure {stiffness} stiffness (Figs. 15-17)"
+    else:
+        dim, title = "mu", "advance ratio (Fig. 18)"
+    values = ds[dim].values
+    x = np.arange(len(values))
+    fig = Figure(figsize=(7.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    ax.bar(x - 0.2, ds.J_z_baseline_common, 0.4, color=BASELINE, label="uncontrolled")
+    bars = ax.bar(x + 0.2, ds.J_z_controlled_common, 0.4, color=CONTROLLED, label="controlled")
+    paper_base = ds.get("paper_J_z_baseline")
+    if paper_base is not None:
+        ax.plot(x - 0.2, paper_base, "D", color=PAPER, label="paper uncontrolled")
+    paper_cut = ds.get("paper_J_z_reduction")
+    for i, bar in enumerate(bars):
+        text = f"-{float(ds.J_z_reduction[i]):.0f} %"
+        if paper_cut is not None and np.isfinite(paper_cut[i]):
+            text += f"\n(paper -{float(paper_cut[i]):.0f} %)"
+        ax.annotate(
+            text,
+            (bar.get_x() + bar.get_width() / 2, bar.get_height()),
+            ha="center",
+            va="bottom",
+            fontsize="small",
+        )
+    ax.set_xticks(x, [f"{v:g}" for v in values])
+    ax.set_xlabel(_label(ds[dim]))
+    ax.set_ylabel("J_z (100: reference baseline)")
+    ax.set_title(f"Vibration index vs {title}")
+    ax.legend(fontsize="small")
+    return fig

@@ -1,0 +1,29 @@
+"""The paper's studies (Sec. IV) as resumable, parallel sweeps, one dataset each.
+
+Each study function builds its cases, runs them through :func:`runner.run_study` (a local
+spawn pool by default, or a ``dask.distributed.Client`` as ``executor=``), writes each finished
+case to ``results_dir`` and, on restart, loads the finished ones instead of recomputing them.
+"""
+
+from aeroelastic.app.studies.convergence import (
+    element_convergence_study,
+    flap_mode_convergence_study,
+    single_device_drees_study,
+)
+from aeroelastic.app.studies.flap_lag import flap_lag_study
+from aeroelastic.app.studies.forward_speed import forward_speed_study
+from aeroelastic.app.studies.robustness import flexure_study
+from aeroelastic.app.studies.runner import Case, run_study
+from aeroelastic.app.studies.single_device import single_device_study
+
+__all__ = [
+    "Case",
+    "element_convergence_study",
+    "flap_lag_study",
+    "flap_mode_convergence_study",
+    "flexure_study",
+    "forward_speed_study",
+    "run_study",
+    "single_device_drees_study",
+    "single_device_study",
+]

@@ -1,0 +1,247 @@
+"""Optimal multicyclic device stiffness control (the paper's Sec. III): identify, optimise, iterate.
+
+1. Solve the baseline (every device at K̄): z0, and W_z so that J_z = 100 there.
+2. Identify T (Eq. 8) about the current point by finite-difference perturbation of each input;
+   every perturbed point is an independent trimmed solution, run in parallel (:mod:`executor`).
+3. The optimal input of Eq. 11 (or the bounded quadratic program) for the linear model about the
+   current point; re-solve there.
+4. Repeat 3 (re-identifying T first if asked) until z changes by less than the tolerance or the
+   iteration budget is spent. J_z and J_u are recorded per iteration.
+
+Outputs z are the cos/sin parts of the N_b/rev hub loads (F_x, F_y, F_z, M_x, M_y, M_z) in % of
+the baseline's steady F_z⁰ (forces) and M_z⁰ (moments); the index normalises each component by
+its baseline, so the units cancel in J_z.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from aeroelastic.control.dataset import BOUND_SAMPLES, control_dataset
+from aeroelastic.control.inputs import ControlInputs
+from aeroelastic.control.law import (
+    DIFFERENCES,
+    INDEX_SCALE,
+    bounded_optimal_input,
+    input_weights,
+    optimal_input,
+    perturbed_inputs,
+    quadratic_index,
+    transfer_matrix,
+    vibration_weights,
+)
+from aeroelastic.errors import InputError
+from aeroelastic.executor import SerialExecutor, available_workers, local_pool, run_cases
+from aeroelastic.flight import SolverSettings
+from aeroelastic.structure.rotor import Rotor, load_rotor, rotor_from_dict
+from aeroelastic.trim.solve import solve
+
+#: The paper's flap + lag inputs (Table 6).
+DEFAULT_INPUTS = {"flap": [2, 3], "lag": [2, 3]}
+
+
+def _solve_case(case):
+    """One trimmed solution for a schedule; module level so that worker processes can run it.
+
+    ``case`` is (rotor as a dict, flight, inflow, settings, schedule); the rotor travels as its
+    dict because a :class:`Rotor` holds read-only mappings that do not pickle.
+    """
+    rotor_data, flight, inflow, settings, schedule = case
+    return solve(
+        rotor_from_dict(rotor_data), flight, inflow=inflow, stiffness=schedule, settings=settings
+    )
+
+
+def hub_outputs(solution, reference):
+    """z: cos/sin parts of the N_b/rev hub loads in % of the reference F_z⁰ / M_z⁰, shape (12,).
+
+    Parameters
+    ----------
+    solution : xarray.Dataset
+        A trimmed solution (:func:`aeroelastic.trim.solve.solve`).
+    reference : ndarray, shape (6,)
+        Per component: the baseline F_z⁰ (forces, lb) or M_z⁰ (moments, ft·lb).
+    """
+    loads = solution.hub_loads.sel(harmonic=solution.attrs["n_blades"]).values  # (6, 2)
+    return (100.0 * loads / reference[:, None]).ravel()
+
+
+def _validate(iterations, perturbation, difference, tolerance, bounds):
+    if not isinstance(iterations, int) or isinstance(iterations, bool) or iterations < 1:
+        raise InputError(f"iterations = {iterations!r}: must be an integer >= 1")
+    if not (isinstance(perturbation, (int, float)) and 0.0 < perturbation <= 0.5):
+        raise InputError(f"perturbation = {perturbation!r}: must be in (0, 0.5] (fraction of K̄)")
+    if difference not in DIFFERENCES:
+        raise InputError(f"difference = {difference!r}: allowed {DIFFERENCES}")
+    if not (isinstance(tolerance, (int, float)) and tolerance > 0.0 and math.isfinite(tolerance)):
+        raise InputError(f"tolerance = {tolerance!r}: must be a number > 0")
+    if bounds is None:
+        return None
+    try:
+        lo, hi = (float(b) for b in bounds)
+    except (TypeError, ValueError):
+        raise InputError(f"bounds = {bounds!r}: expected (lo, hi), fractions of K̄") from None
+    if not (0.0 <= lo < 1.0 < hi and math.isfinite(hi)):
+        raise InputError(
+            f"bounds = {bounds!r}: need 0 <= lo < 1 < hi (fractions of K̄; the baseline K̄ must "
+            "be inside, and a stiffness cannot be negative)"
+        )
+    return lo, hi
+
+
+def optimize_stiffness(
+    rotor,
+    flight,
+    inputs=None,
+    inflow="drees",
+    input_weight=1.0,
+    bounds=None,
+    iterations=3,
+    perturbation=0.01,
+    settings=None,
+    executor=None,
+    progress=False,
+    *,
+    difference="forward",
+    reidentify=False,
+    tolerance=1e-3,
+):
+    """Optimal multicyclic device stiffness variations for minimum N_b/rev hub vibration.
+
+    Parameters
+    ----------
+    rotor : Rotor or str
+        A rotor, or a name/path for :func:`aeroelastic.load_rotor`.
+    flight : FlightCondition
+    inputs : dict, optional
+        Controlled harmonics per device, ``{device: [n, ...]}``; default
+        :data:`DEFAULT_INPUTS` (2, 3/rev flap and lag, the paper's Table 6).
+    inflow : str
+        Inflow model name (:data:`aeroelastic.trim.solve.INFLOW_MODELS`).
+    input_weight : float or ndarray
+        The paper's W_k: a number (W_k = w I) or a (n_u, n_u) matrix; J_u = 100 uᵀW_k u with u
+        in fractions of K̄ (see :mod:`aeroelastic.control.law` for why the factor 100).
+    bounds : (float, float), optional
+        (lo, hi) in fractions of K̄: keep every controlled device's K(ψ)/K̄ within them at
+        every azimuth (imposed at :data:`BOUND_SAMPLES` azimuths).
+    iterations : int
+        Most control updates (each: optimum of the linear model, then a re-solve).
+    perturbation : float
+        Finite-difference step of T, fraction of K̄.
+    settings : SolverSettings, optional
+    executor : Executor or dask.distributed.Client, optional
+        Where the solutions run; default a local spawn pool of :func:`available_workers`
+        processes for the whole call (in-process when only one core is available).
+    progress : bool
+        Show a progress bar of the control iterations.
+    difference : {"forward", "central"}
+        Finite-difference scheme of T (central: 2 n_u solutions, error O(h²)).
+    reidentify : bool
+        Re-identify T about each new point (Newton-like) instead of keeping the baseline T.
+    tolerance : float
+        Stop when the RMS change of z between iterations, each component relative to its
+        baseline magnitude, is below this.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``T``, ``u_optimal``, ``amplitude``/``phase`` per device harmonic (Tables 3–6), ``J_z``,
+        ``J_u``, ``J`` and ``J_z_predicted`` per iteration, hub vibration before/after, K(ψ)/K̄
+        over a revolution and its range (Fig. 10), ``root_load_change`` (Table 7); inputs and
+        settings as attributes (see :func:`aeroelastic.control.dataset.control_dataset`).
+
+    Raises
+    ------
+    InputError
+        For an invalid argument (the message names it, its value and the allowed range).
+    ControlError
+        If the bounded quadratic program fails.
+    TrimError, ResponseConvergenceError
+        If a trimmed solution does not converge.
+    """
+    layout = ControlInputs.from_mapping(DEFAULT_INPUTS if inputs is None else inputs)
+    bounds = _validate(iterations, perturbation, difference, tolerance, bounds)
+    w_u = input_weights(input_weight, layout.size)
+    rotor = rotor if isinstance(rotor, Rotor) else load_rotor(rotor)
+    settings = SolverSettings() if settings is None else settings
+    rotor_data = rotor.to_dict()
+    psi_bound = 2.0 * np.pi * np.arange(BOUND_SAMPLES) / BOUND_SAMPLES
+    delta = layout.delta_matrix(psi_bound).reshape(-1, layout.size)
+
+    def solutions(points, pool):
+        cases = [(rotor_data, flight, inflow, settings, layout.schedule(u)) for u in points]
+        return run_cases(_solve_case, cases, executor=pool)
+
+    with _pool(executor, 2 * layout.size if difference == "central" else layout.size) as pool:
+        baseline = solutions([np.zeros(layout.size)], pool)[0]
+        reference = np.repeat([float(baseline.Fz0), float(baseline.Mz0)], 3)
+        z_base = hub_outputs(baseline, reference)
+        w_z = vibration_weights(z_base)
+
+        def identify(u, z):
+            points = perturbed_inputs(u, perturbation, difference)
+            z_points = [hub_outputs(s, reference) for s in solutions(points, pool)]
+            return transfer_matrix(z_points, z, perturbation, difference)
+
+        u_hist, z_hist, predicted, change = [np.zeros(layout.size)], [z_base], [INDEX_SCALE], [0]
+        transfer = identify(u_hist[0], z_base)
+        transfers, current, converged = [transfer], baseline, False
+        bar = tqdm(total=iterations, desc="optimal control", disable=not progress)
+        for k in range(1, iterations + 1):
+            if reidentify and k > 1:
+                transfer = identify(u_hist[-1], z_hist[-1])
+                transfers.append(transfer)
+            offset = z_hist[-1] - transfer @ u_hist[-1]
+            if bounds is None:
+                u = optimal_input(transfer, offset, w_z, w_u)
+            else:
+                u = bounded_optimal_input(transfer, offset, w_z, w_u, delta, bounds, u_hist[-1])
+            current = solutions([u], pool)[0]
+            z = hub_outputs(current, reference)
+            predicted.append(quadratic_index(offset + transfer @ u, w_z))
+            step = np.sqrt(quadratic_index(z - z_hist[-1], w_z) / INDEX_SCALE)
+            u_hist.append(u)
+            z_hist.append(z)
+            change.append(step)
+            bar.update()
+            bar.set_postfix(J_z=f"{quadratic_index(z, w_z):.2f}")
+            if step < tolerance:
+                converged = True
+                break
+        bar.close()
+
+    return control_dataset(
+        layout,
+        baseline=baseline,
+        controlled=current,
+        transfers=transfers,
+        u_history=np.array(u_hist),
+        z_history=np.array(z_hist),
+        output_weight=w_z,
+        input_weight=w_u,
+        J_z_predicted=np.array(predicted),
+        z_change=np.array(change),
+        converged=converged,
+        options={
+            "inflow_model": inflow,
+            "input_weight_Wk": np.asarray(input_weight, dtype=float).tolist(),
+            "bounds": "none" if bounds is None else list(bounds),
+            "iterations_requested": iterations,
+            "perturbation": float(perturbation),
+            "difference": difference,
+            "reidentify": bool(reidentify),
+            "tolerance": float(tolerance),
+        },
+    )
+
+
+def _pool(executor, n_parallel):
+    """The executor for one optimisation: the caller's (left open) or a local spawn pool."""
+    if executor is not None:
+        return contextlib.nullcontext(executor)
+    workers = min(available_workers(), n_parallel)
+    return SerialExecutor() if workers <= 1 else local_pool(workers)

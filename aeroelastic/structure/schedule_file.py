@@ -1,0 +1,89 @@
+"""Device stiffness schedules (the paper's Eq. 5) read from and written to TOML files.
+
+Format, one table per device, one key per harmonic, amplitudes in % of K̄ and phases in degrees
+of ΔKⁿ sin(nψ + φₙ), or the cos/sin parts in % of K̄::
+
+    [flap]
+    2 = { amplitude_pct = 18.4, phase_deg = 44.4 }
+    3 = { amplitude_pct = 47.1, phase_deg = 140.8 }
+
+    [lag]
+    2 = { cos_pct = 20.3, sin_pct = 30.7 }
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+from aeroelastic.errors import ScheduleFileError
+from aeroelastic.structure.devices import DEVICES, StiffnessSchedule
+
+_FORMS = ({"amplitude_pct", "phase_deg"}, {"cos_pct", "sin_pct"})
+
+
+def _number(where, key, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ScheduleFileError(f"{where}.{key} = {value!r}: must be a finite number")
+    return float(value)
+
+
+def schedule_from_dict(data, source="<dict>"):
+    """Build a :class:`StiffnessSchedule` from the file's dictionary form.
+
+    Raises
+    ------
+    ScheduleFileError
+        Naming the device, harmonic and key at fault.
+    """
+    parts = {}
+    for device, harmonics in data.items():
+        if device not in DEVICES:
+            raise ScheduleFileError(f"{source}: device {device!r} unknown; allowed {DEVICES}")
+        if not isinstance(harmonics, dict):
+            raise ScheduleFileError(f"{source}: [{device}] must be a table of harmonics")
+        for key, entry in harmonics.items():
+            where = f"{source}: {device}.{key}"
+            if not key.isdigit() or not 1 <= int(key) <= 20:
+                raise ScheduleFileError(f"{where}: harmonic must be an integer in [1, 20]")
+            if not isinstance(entry, dict) or set(entry) not in _FORMS:
+                raise ScheduleFileError(
+                    f"{where} = {entry!r}: give amplitude_pct and phase_deg, or cos_pct and sin_pct"
+                )
+            if "amplitude_pct" in entry:
+                amplitude = _number(where, "amplitude_pct", entry["amplitude_pct"]) / 100.0
+                phase = math.radians(_number(where, "phase_deg", entry["phase_deg"]))
+                value = (amplitude * math.sin(phase), amplitude * math.cos(phase))
+            else:
+                value = tuple(_number(where, k, entry[k]) / 100.0 for k in ("cos_pct", "sin_pct"))
+            parts.setdefault(device, {})[int(key)] = value
+    return StiffnessSchedule.from_parts(parts)
+
+
+def read_schedule(path):
+    """Read a schedule file (format in this module's docstring)."""
+    path = Path(path)
+    try:
+        with path.open("rb") as f:
+            data = tomllib.load(f)
+    except FileNotFoundError:
+        raise ScheduleFileError(f"{path}: no such schedule file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScheduleFileError(f"{path}: not valid TOML ({exc})") from None
+    return schedule_from_dict(data, source=str(path))
+
+
+def schedule_to_toml(schedule):
+    """The schedule as file text (amplitudes in % of K̄, phases in degrees)."""
+    amplitude, phase = schedule.amplitude_phase(degrees=True)
+    lines = ["# Device stiffness schedule: K(psi) = Kbar [1 + sum_n A_n sin(n psi + phase_n)]"]
+    for d, device in enumerate(DEVICES):
+        rows = [
+            f"{n} = {{ amplitude_pct = {100 * a:.6g}, phase_deg = {p:.6g} }}"
+            for n, a, p in zip(schedule.harmonics, amplitude[d], phase[d], strict=True)
+            if a > 0.0
+        ]
+        if rows:
+            lines += ["", f"[{device}]", *rows]
+    return "\n".join(lines) + "\n"

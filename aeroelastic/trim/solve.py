@@ -1,0 +1,89 @@
+"""The trimmed periodic aeroelastic solution of a rotor in forward flight (``solve``).
+
+One call runs the whole chain (docs/model.md §10): rotor → blade FE → modal basis →
+(trim Newton ∘ periodic response by temporal FE ∘ blade-element loads ∘ inflow) → force
+summation → hub loads → labelled Dataset. The inflow model converges the coupled problem its
+own way (:meth:`aeroelastic.aero.inflow.InflowModel.converge`).
+"""
+
+from __future__ import annotations
+
+from aeroelastic.aero.inflow import inflow_model
+from aeroelastic.flight import FlightCondition, SolverSettings
+from aeroelastic.response.blade_model import BladeModel
+from aeroelastic.results.solution import solution_dataset
+from aeroelastic.structure.devices import StiffnessSchedule
+from aeroelastic.structure.modes import modal_basis
+from aeroelastic.structure.rotor import Rotor, load_rotor
+from aeroelastic.trim.coupled import CoupledTrim
+from aeroelastic.trim.vehicle import vehicle_from_rotor
+
+
+def build_problem(rotor, flight, inflow="drees", stiffness=None, settings=None):
+    """The coupled response–trim problem, ready to :meth:`~CoupledTrim.solve`.
+
+    Parameters are those of :func:`solve`. Returns ``(problem, blade, settings)``.
+    """
+    rotor = rotor if isinstance(rotor, Rotor) else load_rotor(rotor)
+    inflow = inflow_model(inflow, rotor)
+    settings = SolverSettings() if settings is None else settings
+    if not isinstance(flight, FlightCondition):
+        raise TypeError(f"flight must be a FlightCondition, got {type(flight).__name__}")
+    schedule = StiffnessSchedule.baseline() if stiffness is None else stiffness
+    basis = modal_basis(rotor, n_elements=settings.n_elements, counts=dict(settings.modes))
+    blade = BladeModel(basis)
+    if settings.n_psi % rotor.main_rotor.n_blades:
+        raise ValueError(
+            f"settings.n_psi = {settings.n_psi}: must be a multiple of the blade count "
+            f"{rotor.main_rotor.n_blades}"
+        )
+    problem = CoupledTrim(
+        blade,
+        vehicle_from_rotor(rotor, flight.weight_lb),
+        flight.mu,
+        inflow,
+        schedule,
+        settings,
+    )
+    return problem, blade, settings
+
+
+def solve(rotor, flight, inflow="drees", stiffness=None, settings=None, progress=False):
+    """Trimmed periodic aeroelastic solution.
+
+    Parameters
+    ----------
+    rotor : Rotor or str
+        A rotor, or a name/path for :func:`aeroelastic.load_rotor`.
+    flight : FlightCondition
+    inflow : str or aeroelastic.aero.inflow.InflowModel
+        Inflow model: ``UniformInflow()`` (Glauert), ``DreesInflow()`` (linear) or
+        ``FreeWake(settings, coupling)`` (relaxed tip-vortex wake coupled to the trimmed
+        response by an outer iteration), or one of their names "uniform", "drees",
+        "free-wake" (the default model; the free wake's settings from the rotor file's
+        ``[wake]`` table).
+    stiffness : StiffnessSchedule, optional
+        Device stiffness schedule K(ψ) (Eq. 5); default: every device at K̄.
+    settings : SolverSettings, optional
+    progress : bool
+        Show a progress bar of the trim (and free-wake) iterations.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``controls`` (deg), ``hub_vibration`` (% as in Table 2a), ``hub_loads`` and
+        ``root_loads`` (component, harmonic, part; lb and ft·lb), the blade response over ψ,
+        the inflow map, the trim history, and the inputs as attributes.
+
+    Raises
+    ------
+    TrimError
+        If the coupled trim does not converge (with its residual history).
+    ResponseConvergenceError
+        If a periodic response does not converge.
+    WakeConvergenceError, WakeCouplingError
+        If the wake relaxation or the outer wake iteration does not converge.
+    """
+    problem, blade, settings = build_problem(rotor, flight, inflow, stiffness, settings)
+    solution = problem.inflow.converge(problem, progress=progress)
+    return solution_dataset(blade, flight, problem.inflow.name, settings, solution)
