@@ -12,12 +12,13 @@ import pytest
 
 distributed = pytest.importorskip("distributed")
 
-from aeroelastic.app.studies.cases import QUICK_SETTINGS, solve_case  # noqa: E402
+from aeroelastic.app.studies.cases import QUICK_SETTINGS  # noqa: E402
 from aeroelastic.app.studies.runner import Case, run_study  # noqa: E402
 from aeroelastic.control.optimize import optimize_stiffness  # noqa: E402
 from aeroelastic.executor import SerialExecutor  # noqa: E402
 from aeroelastic.flight import FlightCondition, SolverSettings  # noqa: E402
 from aeroelastic.structure.rotor import load_rotor  # noqa: E402
+from aeroelastic.trim.solve import solve  # noqa: E402
 
 SERIAL = SerialExecutor()
 ROTOR = load_rotor("bo105")
@@ -36,12 +37,16 @@ def client():
 
 
 def test_study_on_a_cluster_equals_serial_and_resumes_from_its_files(client, tmp_path):
-    rotor = ROTOR.to_dict()
     cases = [
         Case(
             f"mu{mu}",
-            solve_case,
-            {"rotor": rotor, "mu": mu, "inflow": "drees", "settings": QUICK_SETTINGS},
+            solve,
+            {
+                "rotor": ROTOR,
+                "flight": FlightCondition(mu),
+                "inflow": "drees",
+                "settings": QUICK_SETTINGS,
+            },
         )
         for mu in (0.3, 0.35)
     ]

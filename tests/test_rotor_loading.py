@@ -2,6 +2,7 @@
 
 import dataclasses
 import math
+import pickle
 
 import pytest
 
@@ -155,3 +156,11 @@ def test_every_key_is_documented():
         for f in dataclasses.fields(cls):
             assert f"`{f.name}`" in doc, (section, f.name)
     assert isinstance(BO105, Rotor)
+
+
+def test_rotor_pickles_with_its_pass_through_tables():
+    # A rotor crosses process and dask boundaries as itself (validated again on the way in).
+    rotor = load_rotor("bo105").scaled_flexure(flap=0.75)
+    again = pickle.loads(pickle.dumps(rotor))
+    assert again == rotor and again.to_dict() == rotor.to_dict()
+    assert dict(again.extra_sections["wake"]) == dict(rotor.extra_sections["wake"])

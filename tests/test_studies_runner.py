@@ -16,12 +16,13 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from aeroelastic.app.studies.cases import QUICK_SETTINGS, solve_case
+from aeroelastic.app.studies.cases import QUICK_SETTINGS
 from aeroelastic.app.studies.runner import Case, canonical, case_path, run_study
 from aeroelastic.executor import SerialExecutor, local_pool
-from aeroelastic.flight import SolverSettings
+from aeroelastic.flight import FlightCondition, SolverSettings
 from aeroelastic.structure.devices import StiffnessSchedule
 from aeroelastic.structure.rotor import load_rotor
+from aeroelastic.trim.solve import solve
 
 SERIAL = SerialExecutor()
 
@@ -38,8 +39,8 @@ def logged_square(x, log, fail_flag):
 
 
 def solve_in_worker(**kwargs):
-    """``solve_case`` that records the process that ran it (to see the pool at work)."""
-    ds = solve_case(**kwargs)
+    """``solve`` that records the process that ran it (to see the pool at work)."""
+    ds = solve(**kwargs)
     ds.attrs["pid"] = os.getpid()
     return ds
 
@@ -114,20 +115,22 @@ def test_case_keys_are_stable_across_processes_and_change_with_every_input():
     rotor = load_rotor("bo105")
     schedule = StiffnessSchedule.from_amplitude_phase({"flap": {2: (0.184, 44.4)}})
     base = {
-        "rotor": rotor.to_dict(),
-        "mu": 0.3,
+        "rotor": rotor,
+        "flight": FlightCondition(0.3),
         "inflow": "drees",
         "settings": QUICK_SETTINGS,
         "stiffness": schedule,
     }
-    key = Case("c", solve_case, base).key
+    key = Case("c", solve, base).key
     code = (
         "from aeroelastic.structure.devices import StiffnessSchedule;"
         "from aeroelastic.structure.rotor import load_rotor;"
-        "from aeroelastic.app.studies.cases import QUICK_SETTINGS, solve_case;"
+        "from aeroelastic.app.studies.cases import QUICK_SETTINGS;"
         "from aeroelastic.app.studies.runner import Case;"
+        "from aeroelastic.flight import FlightCondition;"
+        "from aeroelastic.trim.solve import solve;"
         "s = StiffnessSchedule.from_amplitude_phase({'flap': {2: (0.184, 44.4)}});"
-        "print(Case('c', solve_case, {'rotor': load_rotor('bo105').to_dict(), 'mu': 0.3,"
+        "print(Case('c', solve, {'rotor': load_rotor('bo105'), 'flight': FlightCondition(0.3),"
         " 'inflow': 'drees', 'settings': QUICK_SETTINGS, 'stiffness': s}).key)"
     )
     other = subprocess.run(
@@ -139,36 +142,42 @@ def test_case_keys_are_stable_across_processes_and_change_with_every_input():
     )
     assert other.stdout.strip() == key  # independent of the process (and of hash seeds)
     variants = [
-        {"rotor": rotor.scaled_flexure(flap=1.25).to_dict()},
-        {"rotor": rotor.scaled_devices(torsion=2.0).to_dict()},
-        {"mu": 0.3 + 1e-12},
+        {"rotor": rotor.scaled_flexure(flap=1.25)},
+        {"rotor": rotor.scaled_devices(torsion=2.0)},
+        {"flight": FlightCondition(0.3 + 1e-12)},
+        {"flight": FlightCondition(0.3, weight_lb=5000.0)},
         {"inflow": "uniform"},
         {"settings": SolverSettings(time_elements=6, time_order=5)},
         {"stiffness": StiffnessSchedule.from_amplitude_phase({"flap": {2: (0.184, 44.5)}})},
         {"stiffness": None},
     ]
-    keys = {Case("c", solve_case, {**base, **change}).key for change in variants}
+    keys = {Case("c", solve, {**base, **change}).key for change in variants}
     assert key not in keys and len(keys) == len(variants)
-    assert Case("other-name", solve_case, base).key == key  # the name labels, the inputs key
+    assert Case("other-name", solve, base).key == key  # the name labels, the inputs key
 
 
 def test_bad_cases_are_refused():
     with pytest.raises(ValueError, match="case name = 'a/b'"):
-        Case("a/b", solve_case, {})
+        Case("a/b", solve, {})
     with pytest.raises(TypeError, match="cannot key a case input of type object"):
-        _ = Case("a", solve_case, {"x": object()}).key
+        _ = Case("a", solve, {"x": object()}).key
     with pytest.raises(ValueError, match="case names must be distinct"):
         run_study("s", [Case("a", logged_square, {}), Case("a", logged_square, {})])
     assert canonical(np.float64(0.1)) == 0.1 and canonical((1, np.arange(2))) == [1, [0, 1]]
 
 
 def test_parallel_solves_in_two_spawn_workers_equal_serial(tmp_path):
-    rotor = load_rotor("bo105").to_dict()
+    rotor = load_rotor("bo105")
     cases = [
         Case(
             f"mu{mu}",
             solve_in_worker,
-            {"rotor": rotor, "mu": mu, "inflow": "drees", "settings": QUICK_SETTINGS},
+            {
+                "rotor": rotor,
+                "flight": FlightCondition(mu),
+                "inflow": "drees",
+                "settings": QUICK_SETTINGS,
+            },
         )
         for mu in (0.3, 0.35)
     ]

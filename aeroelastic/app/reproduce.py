@@ -29,10 +29,12 @@ from tqdm.auto import tqdm
 from aeroelastic.app import paper_comparison as pc
 from aeroelastic.app import plots, studies
 from aeroelastic.app.paper import paper_tables
-from aeroelastic.app.studies.cases import check_inflow, solve_case, study_rotor, study_settings
+from aeroelastic.app.studies.cases import check_inflow, study_rotor, study_settings
 from aeroelastic.app.studies.runner import Case, run_study
 from aeroelastic.executor import SerialExecutor, local_pool
+from aeroelastic.flight import FlightCondition
 from aeroelastic.results.netcdf_io import write_dataset
+from aeroelastic.trim.solve import solve
 
 #: The inflow model of the paper's Sec. IV.C (Tables 2–7, Figs. 9–18).
 PAPER_INFLOW = "free-wake"
@@ -78,10 +80,10 @@ def baseline_study(
     rotor = study_rotor(rotor)
     case = Case(
         f"mu{mu:g}",
-        solve_case,
+        solve,
         {
-            "rotor": rotor.to_dict(),
-            "mu": float(mu),
+            "rotor": rotor,
+            "flight": FlightCondition(float(mu)),
             "inflow": inflow,
             "settings": study_settings(settings, quick),
         },

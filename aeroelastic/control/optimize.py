@@ -16,6 +16,7 @@ its baseline, so the units cancel in J_z.
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 
 import numpy as np
@@ -37,23 +38,11 @@ from aeroelastic.control.law import (
 from aeroelastic.errors import InputError
 from aeroelastic.executor import SerialExecutor, available_workers, local_pool, run_cases
 from aeroelastic.flight import SolverSettings
-from aeroelastic.structure.rotor import Rotor, load_rotor, rotor_from_dict
+from aeroelastic.structure.rotor import Rotor, load_rotor
 from aeroelastic.trim.solve import solve
 
 #: The paper's flap + lag inputs (Table 6).
 DEFAULT_INPUTS = {"flap": [2, 3], "lag": [2, 3]}
-
-
-def _solve_case(case):
-    """One trimmed solution for a schedule; module level so that worker processes can run it.
-
-    ``case`` is (rotor as a dict, flight, inflow, settings, schedule); the rotor travels as its
-    dict because a :class:`Rotor` holds read-only mappings that do not pickle.
-    """
-    rotor_data, flight, inflow, settings, schedule = case
-    return solve(
-        rotor_from_dict(rotor_data), flight, inflow=inflow, stiffness=schedule, settings=settings
-    )
 
 
 def hub_outputs(solution, reference):
@@ -168,13 +157,13 @@ def optimize_stiffness(
     w_u = input_weights(input_weight, layout.size)
     rotor = rotor if isinstance(rotor, Rotor) else load_rotor(rotor)
     settings = SolverSettings() if settings is None else settings
-    rotor_data = rotor.to_dict()
     psi_bound = 2.0 * np.pi * np.arange(BOUND_SAMPLES) / BOUND_SAMPLES
     delta = layout.delta_matrix(psi_bound).reshape(-1, layout.size)
 
     def solutions(points, pool):
-        cases = [(rotor_data, flight, inflow, settings, layout.schedule(u)) for u in points]
-        return run_cases(_solve_case, cases, executor=pool)
+        # the trimmed solution of each schedule: solve(rotor, flight, inflow, schedule, ...)
+        case = functools.partial(solve, rotor, flight, inflow, settings=settings)
+        return run_cases(case, [layout.schedule(u) for u in points], executor=pool)
 
     with _pool(executor, 2 * layout.size if difference == "central" else layout.size) as pool:
         baseline = solutions([np.zeros(layout.size)], pool)[0]

@@ -1,7 +1,9 @@
-"""The case functions of the studies and what the studies share: settings, inputs, stacking.
+"""What the studies share: settings, inputs, the optimisation case, stacking.
 
-The case functions are module-level so that spawn workers and dask pickle them by reference; a
-rotor travels as its rotor-file dictionary (``Rotor.to_dict()``), which is also its key.
+A study's cases call the library's own functions (:func:`aeroelastic.trim.solve.solve`,
+:func:`aeroelastic.control.optimize.optimize_stiffness`), which spawn workers and dask pickle
+by reference; a :class:`~aeroelastic.structure.rotor.Rotor` travels as its rotor-file
+dictionary, which is also its key (:func:`aeroelastic.app.studies.runner.canonical`).
 """
 
 from __future__ import annotations
@@ -17,8 +19,7 @@ from aeroelastic.app.studies.runner import Case
 from aeroelastic.control.law import quadratic_index, vibration_weights
 from aeroelastic.control.optimize import optimize_stiffness
 from aeroelastic.flight import FlightCondition, SolverSettings
-from aeroelastic.structure.rotor import Rotor, load_rotor, rotor_from_dict
-from aeroelastic.trim.solve import solve
+from aeroelastic.structure.rotor import Rotor, load_rotor
 
 #: Reduced resolution of the quick studies (CI, notebooks): 6 × order-4 temporal elements
 #: instead of 8 × 5, which move the Drees μ = 0.35 baseline 4/rev hub loads by at most 1.2 %
@@ -59,40 +60,6 @@ def check_inflow(inflow):
         raise ValueError(f"inflow = {inflow!r}: unknown; allowed {sorted(INFLOW_MODELS)}")
 
 
-def solve_case(rotor, mu, inflow, settings, stiffness=None):
-    """Case function: one trimmed solution (:func:`aeroelastic.trim.solve.solve`).
-
-    ``rotor`` is a rotor-file dictionary; the rest as :func:`~aeroelastic.trim.solve.solve`.
-    """
-    return solve(
-        rotor_from_dict(rotor),
-        FlightCondition(mu),
-        inflow=inflow,
-        stiffness=stiffness,
-        settings=settings,
-    )
-
-
-def optimize_case(
-    rotor, mu, inflow, inputs, input_weight, settings, iterations, bounds=None, executor=None
-):
-    """Case function: one optimal multicyclic stiffness control
-    (:func:`aeroelastic.control.optimize.optimize_stiffness`); ``executor`` runs its T-matrix
-    columns."""
-    return optimize_stiffness(
-        rotor_from_dict(rotor),
-        FlightCondition(mu),
-        inputs=inputs,
-        inflow=inflow,
-        input_weight=input_weight,
-        bounds=bounds,
-        iterations=iterations,
-        perturbation=PERTURBATION,
-        settings=settings,
-        executor=executor,
-    )
-
-
 def optimization(name, rotor, mu, inflow, inputs, settings, quick, input_weight=1.0, bounds=None):
     """The :class:`~aeroelastic.app.studies.runner.Case` of one optimisation.
 
@@ -113,16 +80,17 @@ def optimization(name, rotor, mu, inflow, inputs, settings, quick, input_weight=
         As :func:`~aeroelastic.control.optimize.optimize_stiffness`.
     """
     kwargs = {
-        "rotor": rotor.to_dict(),
-        "mu": float(mu),
+        "rotor": rotor,
+        "flight": FlightCondition(float(mu)),
         "inflow": inflow,
         "inputs": inputs,
         "input_weight": float(input_weight),
         "settings": settings,
         "iterations": QUICK_ITERATIONS if quick else ITERATIONS,
+        "perturbation": PERTURBATION,
         "bounds": bounds,
     }
-    return Case(name, optimize_case, kwargs, takes_executor=True)
+    return Case(name, optimize_stiffness, kwargs, takes_executor=True)
 
 
 #: :func:`xarray.concat` options of case stacking: differing labels outer-joined (NaN where a

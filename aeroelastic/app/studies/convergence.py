@@ -19,7 +19,6 @@ from aeroelastic.app.studies.cases import (
     LAG_INPUTS,
     TORSION_INPUTS,
     optimization,
-    solve_case,
     stack,
     stack_optimizations,
     study_rotor,
@@ -27,9 +26,10 @@ from aeroelastic.app.studies.cases import (
     with_paper_inputs,
 )
 from aeroelastic.app.studies.runner import Case, run_study
+from aeroelastic.flight import FlightCondition
 from aeroelastic.structure.devices import StiffnessSchedule
 from aeroelastic.structure.fe_convergence import PAPER_ELEMENT_COUNTS, fe_convergence
-from aeroelastic.structure.rotor import rotor_from_dict
+from aeroelastic.trim.solve import solve
 
 #: Sec. IV.B's operating point and reduced modal basis.
 CONVERGENCE_MU = 0.35
@@ -39,12 +39,6 @@ FLAP_MODE_COUNTS, QUICK_FLAP_MODE_COUNTS = (2, 3, 4, 5, 6), (2, 4)
 QUICK_ELEMENT_COUNTS = (5, 11, 19)
 #: Tables A1/A2's cases: each device alone, with the paper's input weight W = I.
 SINGLE_DEVICE_CASES = {"flap": FLAP_INPUTS, "lag": LAG_INPUTS, "torsion": TORSION_INPUTS}
-
-
-def element_convergence_case(rotor, element_counts):
-    """Case function: :func:`~aeroelastic.structure.fe_convergence.fe_convergence` of a rotor
-    dictionary."""
-    return fe_convergence(rotor_from_dict(rotor), element_counts=element_counts)
 
 
 def element_convergence_study(
@@ -74,8 +68,8 @@ def element_convergence_study(
     counts = [int(n) for n in element_counts]
     case = Case(
         "meshes-" + "-".join(map(str, counts)),
-        element_convergence_case,
-        {"rotor": rotor.to_dict(), "element_counts": counts},
+        fe_convergence,
+        {"rotor": rotor, "element_counts": counts},
     )
     (ds,) = run_study("element_convergence", [case], results_dir, executor)
     table1 = paper_tables()["table1"]["frequencies_per_rev"]
@@ -223,10 +217,10 @@ def flap_mode_convergence_study(
     cases = [
         Case(
             f"flap-modes-{n}",
-            solve_case,
+            solve,
             {
-                "rotor": rotor.to_dict(),
-                "mu": CONVERGENCE_MU,
+                "rotor": rotor,
+                "flight": FlightCondition(CONVERGENCE_MU),
                 "inflow": "drees",
                 "settings": study_settings(
                     settings, quick, modes=(("flap", n), *CONVERGENCE_MODES[1:])
