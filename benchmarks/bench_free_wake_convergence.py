@@ -17,6 +17,7 @@ from aeroelastic.aero.free_wake import FreeWake, wake_settings_from_rotor
 from aeroelastic.aero.momentum import glauert_induced_inflow
 from aeroelastic.app.paper import paper_tables
 from aeroelastic.flight import FlightCondition
+from aeroelastic.results.solution import stacked_loads
 from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
 
@@ -50,7 +51,9 @@ def main():
             ds.attrs["wake_ct"], ds.attrs["wake_mu"], ds.attrs["wake_alpha_disk_rad"]
         )
         vib = ds.hub_vibration.values
-        amplitudes[mu, tuple(changes.items())] = ds.hub_vibration_amplitude.values
+        amplitudes[mu, tuple(changes.items())] = np.concatenate(
+            [ds.hub_force_amplitude.values, ds.hub_moment_amplitude.values]
+        )
         print(
             f"mu = {mu:.2f} dpsi = {settings.dpsi_deg:g} turns = {settings.n_free_turns}: "
             f"{ds.sizes['coupling_iteration']} outer iterations, last RMS inflow change "
@@ -66,9 +69,9 @@ def main():
             f"   mean lambda_i {disk_mean(ds):.5f}, Glauert {glauert:.5f} "
             f"({100 * (disk_mean(ds) / glauert - 1):+.1f} %)"
         )
-        nd = ds.root_loads_nd.sel(harmonic=[1, 2, 3, 4, 5])
+        nd = stacked_loads(ds, "root", nondimensional=True).sel(harmonic=[1, 2, 3, 4, 5])
         amplitude = 1e4 * np.hypot(nd.sel(part="cos"), nd.sel(part="sin"))
-        for c in ds.root_component.values:
+        for c in nd.root_component.values:
             print(f"   root {c:<6}", np.round(amplitude.sel(root_component=c).values, 2))
     reference = amplitudes[0.30, ()]
     for mu in (0.25, 0.30, 0.35):

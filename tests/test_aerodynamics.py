@@ -18,10 +18,10 @@ RHO = air_density_parameter(6.34, 5.73, 0.08, (1 - 0.04**3) / 3)
 
 
 def test_air_density_from_lock_number_is_sea_level_for_table1():
-    # findings.md §3: γ = 6.34 with Table 1's m0, c, a, R implies ρ ≈ 0.00237 slug/ft³.
+    # docs/model.md §3: γ = 6.34 with Table 1's m0, c, a, R implies ρ ≈ 0.00237 slug/ft³.
     m0, radius = 0.135, 16.2  # slug/ft, ft
     rho = RHO * m0 / radius**2
-    assert rho == pytest.approx(0.00237, rel=0.01)  # 1 %: the 3-digit value of findings.md
+    assert rho == pytest.approx(0.00237, rel=0.01)  # 1 %: the 3-digit value of docs/model.md §3
     with pytest.raises(ValueError, match="lock_number"):
         air_density_parameter(-1.0, 5.73, 0.08)
 

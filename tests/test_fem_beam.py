@@ -128,7 +128,7 @@ def test_element_matrices_symmetric_and_mass_exact():
 # ------------------------------------------------------------------ meshes
 def test_paper_mesh_five_elements():
     nodes = blade_mesh(BO105, 5).nodes
-    # Sec. IV.B and findings.md §1: flexure element 0.04-0.20 R, then four equal elements
+    # Sec. IV.B and docs/model.md §1: flexure element 0.04-0.20 R, then four equal elements
     np.testing.assert_allclose(nodes, [0.04, 0.2, 0.4, 0.6, 0.8, 1.0], atol=1e-15)
 
 
@@ -269,14 +269,14 @@ def test_rotating_torsion_adds_propeller_moment():
 
 
 def test_pretwist_couples_flap_and_lag():
-    # findings.md §2: −8° linear structural pretwist moves lag 4 by about −0.7 %, others < 0.15 %
+    # docs/model.md §2: −8° linear structural pretwist moves lag 4 by about −0.7 %, others < 0.15 %
     twisted = BO105.with_changes(blade={"structural_pretwist_deg": -8.0})
     base = natural_modes(BO105)
     tw = natural_modes(twisted)
     assert list(base.label.values) == list(tw.label.values)
     change = tw.frequency.values / base.frequency.values - 1
     lag4 = list(base.label.values).index("lag 4")
-    # tolerance 0.1 % points: findings.md quotes the figures to two digits
+    # tolerance 0.1 % points: docs/model.md §2 quotes the figures to two digits
     assert abs(change[lag4] + 0.007) < 1e-3
     assert np.all(np.abs(np.delete(change, lag4)) < 0.0015)
     # the coupled modes mix flap and lag energy; without twist they do not mix at all

@@ -28,6 +28,7 @@ from aeroelastic.app.wake_plots import (
 )
 from aeroelastic.errors import WakeCouplingError
 from aeroelastic.flight import FlightCondition
+from aeroelastic.results.variables import VARIABLES
 from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
 from wake.errors import WakeConvergenceError
@@ -143,8 +144,8 @@ def test_dataset_contents():
         "coupling_trim_seconds",
     ):
         assert ds[name].sizes["coupling_iteration"] == n
-    for name, var in ds.variables.items():
-        assert "units" in var.attrs and "long_name" in var.attrs, name
+    for name, var in ds.variables.items():  # every one labelled from the one registry
+        assert var.attrs == VARIABLES[name].attrs() and var.dims == VARIABLES[name].dims, name
     assert ds.attrs["wake_near_wake_deg"] == 60.0  # the rotor file's [wake] table was used
 
 

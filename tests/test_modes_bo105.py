@@ -23,10 +23,10 @@ def test_table1_frequencies_five_elements():
     ds = natural_modes(BO105, n_elements=5)
     assert sorted(ds.kind.values) == sorted(["flap"] * 4 + ["lag"] * 4 + ["torsion"] * 2)
     # the tolerances: 0.5 % flap and lag, 1.5 % torsion (k_m is not in Table 1 and was
-    # fitted to the first torsion mode, findings.md §2)
+    # fitted to the first torsion mode, docs/model.md §2)
     for kind, rtol in (("flap", 5e-3), ("lag", 5e-3), ("torsion", 1.5e-2)):
         np.testing.assert_allclose(by_kind(ds, kind), TABLE1[kind], rtol=rtol, err_msg=kind)
-    # findings.md §2 measured these with an independent model: agreement to its printed digits
+    # docs/model.md §2 measured these with an independent model: agreement to its printed digits
     # (half a unit of the fifth significant digit)
     np.testing.assert_allclose(by_kind(ds, "flap"), [1.1469, 3.3993, 7.4471, 13.342], atol=6e-4)
     np.testing.assert_allclose(by_kind(ds, "lag"), [0.7500, 4.3635, 10.9632, 20.6528], atol=6e-5)
@@ -180,7 +180,7 @@ def test_softened_flexure_without_devices_lowers_frequencies():
     # the devices restore what the 70 % flexure removes: without them every mode is lower
     assert np.all(soft.frequency.values < base.frequency.values)
     uniform = natural_modes(BO105.uniform_blade(), n_elements=19)
-    # findings.md §1: the uniform blade (no softening, no devices) gives nearly Table 1 (its
+    # docs/model.md §1: the uniform blade (no softening, no devices) gives nearly Table 1 (its
     # figures are converged ones: test_fem_beam's collocation gives the same); 1e-4 covers their
     # five printed digits and the 19-element error of the fourth modes (~7e-5)
     np.testing.assert_allclose(

@@ -12,6 +12,7 @@ from aeroelastic.loads.harmonics import amplitude, harmonics
 from aeroelastic.reference.rigid_flap import RigidFlapBlade
 from aeroelastic.response.blade_model import BladeModel, OperatingPoint
 from aeroelastic.response.temporal_fe import solve_periodic
+from aeroelastic.results.solution import stacked_loads
 from aeroelastic.structure.devices import StiffnessSchedule
 from aeroelastic.structure.modes import modal_basis
 from aeroelastic.structure.rotor import load_rotor
@@ -84,7 +85,7 @@ def test_flap_device_2_per_rev_changes_hub_loads_linearly_for_small_amplitudes()
     def nb_cos_sin(amplitude_fraction):
         schedule = StiffnessSchedule.from_amplitude_phase({"flap": {2: (amplitude_fraction, 40.0)}})
         ds = solve(BO105, flight, stiffness=schedule, settings=settings)
-        return ds.hub_loads.sel(harmonic=4).values.ravel()
+        return stacked_loads(ds).sel(harmonic=4).values.ravel()
 
     z0, z1, z2 = nb_cos_sin(0.0), nb_cos_sin(0.01), nb_cos_sin(0.02)
     change = np.abs(z1 - z0).max()

@@ -13,7 +13,7 @@ BO105 = load_rotor("bo105")
 
 
 def test_packaged_rotor_is_table1():
-    t1 = {  # the paper's Table 1 (also ../shared/reference/paper_tables.toml)
+    t1 = {  # the paper's Table 1 (also aeroelastic/data/reference/paper_tables.toml)
         ("main_rotor", "n_blades"): 4,
         ("main_rotor", "omega_rad_s"): 40.1234,
         ("main_rotor", "ct_over_sigma"): 0.07,
@@ -51,7 +51,7 @@ def test_packaged_rotor_is_table1():
         ("fuselage", "cg_y_nd"): 0.0,
         ("fuselage", "hub_height_nd"): 0.2,
         ("fuselage", "weight_lb"): 5800.0,
-        # findings.md
+        # docs/model.md §1–§2
         ("main_rotor", "hub_offset_nd"): 0.04,
         ("blade", "polar_radius_of_gyration_nd"): 0.02125,
         ("blade", "flatwise_radius_of_gyration_nd"): 0.0,
@@ -65,8 +65,8 @@ def test_packaged_rotor_is_table1():
     assert isinstance(BO105.main_rotor.n_blades, int)
 
 
-def test_device_values_are_findings_reading_of_table1():
-    # findings.md §2: the printed K/EI behave as 1/ft^3 (1/ft for torsion); 0.1 % is the
+def test_device_values_are_the_per_ft_reading_of_table1():
+    # docs/model.md §2: the printed K/EI behave as 1/ft^3 (1/ft for torsion); 0.1 % is the
     # rounding of the printed five-digit values
     R = BO105.radius_ft
     assert math.isclose(BO105.devices.flap_stiffness_over_EI_R3, 0.12231 * R**3, rel_tol=1e-3)
@@ -75,13 +75,13 @@ def test_device_values_are_findings_reading_of_table1():
 
 
 def test_derived_groups():
-    # findings.md §3: Lock number from m0, c, a, R and sea-level density; 0.5 % covers the
+    # docs/model.md §3: Lock number from m0, c, a, R and sea-level density; 0.5 % covers the
     # three-digit printing of 6.34 and the 0.002377 density
     assert math.isclose(BO105.lock_number, 6.34, rel_tol=5e-3)
     assert math.isclose(BO105.solidity, 4 * 0.08 / math.pi, rel_tol=1e-12)  # definition
-    # Ω R = 650 ft/s (findings §3), to the digits of Table 1
+    # Ω R = 650 ft/s (docs/model.md §3), to the digits of Table 1
     assert math.isclose(BO105.omega_rad_s * BO105.radius_ft, 650.0, rel_tol=1e-4)
-    # thrust at C_T/σ = 0.07, σ = 0.1: 5796 lb (findings §3), 0.1 % for its printed digits
+    # thrust at C_T/σ = 0.07, σ = 0.1: 5796 lb (docs/model.md §3), 0.1 % for its printed digits
     mr = BO105.main_rotor
     area = math.pi * BO105.radius_ft**2
     thrust = (

@@ -98,7 +98,7 @@ def test_element_convergence_study_is_fe_convergence_with_table1(results):
     direct = fe_convergence(load_rotor("bo105"), element_counts=[5, 11, 19])
     np.testing.assert_array_equal(ds.frequency, direct.frequency)  # the same computation
     # 5 elements vs Table 1: the validated 0.5 % (flap, lag) and 1.5 % (torsion, k_m not in
-    # Table 1) of docs/validation.md; 19 elements move no frequency by 1.2 % (findings.md §2)
+    # Table 1) of docs/validation.md; 19 elements move no frequency by 1.2 % (docs/model.md §2)
     error = np.abs(ds.frequency.sel(n_elements=5) / ds.paper_frequency - 1.0)
     assert float(error.where(ds.kind != "torsion").max()) < 5e-3
     assert float(error.where(ds.kind == "torsion").max()) < 1.5e-2

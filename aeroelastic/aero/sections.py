@@ -1,6 +1,6 @@
 """Quasi-steady blade-element aerodynamics: section velocities and section loads.
 
-Units (ARCHITECTURE.md §3): velocities in ΩR, lengths in R, force per unit span in m0Ω²R
+Units (docs/conventions.md): velocities in ΩR, lengths in R, force per unit span in m0Ω²R
 (= force m0Ω²R² per length R). The air enters through one nondimensional density parameter
 
     ρ̂ = ρ R² / m0,
@@ -9,7 +9,7 @@ so that a section force per span is ½ ρ̂ (c/R) Û² C. In terms of the Lock n
 γ = ρ a c R⁴ / I_b, ρ̂ = γ Î_b / (a ĉ) with Î_b = I_b/(m0R³) (:func:`air_density_parameter`);
 for a uniform blade hinged on the axis Î_b = 1/3 and ρ̂ = γ/(3aĉ).
 
-Frames and signs (blade frame of ARCHITECTURE.md: x outboard, y toward the leading edge, z up):
+Frames and signs (blade frame of docs/conventions.md: x outboard, y toward the leading edge, z up):
 
 - U_T: air speed relative to the section toward the trailing edge (−y), ≈ r + μ sin ψ;
 - U_P: air speed relative to the section down through the disk (−z), ≈ λ + ẇ + μ w' cos ψ;
@@ -50,7 +50,7 @@ def air_density_parameter(lock_number, lift_slope, chord, flap_inertia=1.0 / 3.0
         c/R.
     flap_inertia : float
         I_b / (m0 R³); 1/3 for a uniform blade from the axis to the tip, (1 − e³)/3 for one
-        from an offset e (findings.md §3).
+        from an offset e (docs/model.md §3).
 
     Returns
     -------

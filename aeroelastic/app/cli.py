@@ -171,12 +171,10 @@ def _solution_report(ds):
     head = f"{'hub ' + str(nb) + '/rev':<11}{'%':>8}{'lb, ft lb':>12}"
     head += f"{'paper %':>10}" if paper else ""
     lines += ["", head]
+    amplitudes = [*ds.hub_force_amplitude.values, *ds.hub_moment_amplitude.values]
+    units = [ds.hub_force_amplitude.units] * 3 + [ds.hub_moment_amplitude.units] * 3
     for c, pct, amp, unit in zip(
-        ds.component.values,
-        ds.hub_vibration.values,
-        ds.hub_vibration_amplitude.values,
-        ds.component_units.values,
-        strict=True,
+        ds.component.values, ds.hub_vibration.values, amplitudes, units, strict=True
     ):
         line = f"{c:<11}{pct:8.3f}{amp:10.1f} {unit:<5}"
         if paper:
@@ -202,9 +200,10 @@ def _root_load_report(ds):
     import numpy as np
 
     from aeroelastic.app.paper import paper_tables
+    from aeroelastic.results.solution import stacked_loads
 
     harmonics = [n for n in range(1, 6) if n in ds.harmonic.values]
-    nd = ds.root_loads_nd.sel(harmonic=harmonics)
+    nd = stacked_loads(ds, "root", nondimensional=True).sel(harmonic=harmonics)
     ours = 1e4 * np.hypot(nd.sel(part="cos"), nd.sel(part="sin"))
     paper = None
     if abs(ds.attrs["mu"] - 0.30) < 1e-9 and ds.attrs["inflow_model"] == "free-wake":
@@ -215,7 +214,7 @@ def _root_load_report(ds):
         "blade root loads, amplitude x 1e4 (m0 Omega^2 R^2 forces, m0 Omega^2 R^3 moments)",
     ]
     lines += [head + f"{'  n/rev over 1/rev':<20}"]
-    for c in ds.root_component.values:
+    for c in nd.root_component.values:
         rows = [("ours", ours.sel(root_component=c).values)]
         if paper is not None:
             rows.append(("T.2b", np.abs(np.asarray(paper[c], dtype=float))[: len(harmonics)]))

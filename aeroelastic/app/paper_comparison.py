@@ -13,6 +13,7 @@ import pandas as pd
 
 from aeroelastic.app import plots
 from aeroelastic.app.paper import paper_tables
+from aeroelastic.results.solution import stacked_loads
 
 
 def _wrap_deg(angle):
@@ -60,9 +61,10 @@ def table2b_root_loads(ds):
     compared, and the ratio ours/paper shows whether the harmonic content agrees.
     """
     t = paper_tables()["table2b"]
-    amp = np.hypot(ds.root_loads_nd.sel(part="cos"), ds.root_loads_nd.sel(part="sin"))
+    nd = stacked_loads(ds, "root", nondimensional=True)
+    amp = np.hypot(nd.sel(part="cos"), nd.sel(part="sin"))
     rows = []
-    for c in ds.root_component.values:
+    for c in amp.root_component.values:
         for n in t["harmonic"]:
             ours = 1e4 * float(amp.sel(root_component=c, harmonic=n))
             paper = abs(t[str(c)][t["harmonic"].index(n)])

@@ -38,6 +38,7 @@ from aeroelastic.control.law import (
 from aeroelastic.errors import InputError
 from aeroelastic.executor import SerialExecutor, available_workers, local_pool, run_cases
 from aeroelastic.flight import SolverSettings
+from aeroelastic.results.solution import stacked_loads
 from aeroelastic.structure.rotor import Rotor, load_rotor
 from aeroelastic.trim.solve import solve
 
@@ -55,7 +56,7 @@ def hub_outputs(solution, reference):
     reference : ndarray, shape (6,)
         Per component: the baseline F_z⁰ (forces, lb) or M_z⁰ (moments, ft·lb).
     """
-    loads = solution.hub_loads.sel(harmonic=solution.attrs["n_blades"]).values  # (6, 2)
+    loads = stacked_loads(solution).sel(harmonic=solution.attrs["n_blades"]).values  # (6, 2)
     return (100.0 * loads / reference[:, None]).ravel()
 
 

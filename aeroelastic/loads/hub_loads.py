@@ -7,6 +7,8 @@ grid whose size is a multiple of N_b. Only harmonics that are multiples of N_b s
 
 import numpy as np
 
+from aeroelastic.loads.harmonics import amplitude
+
 HUB_COMPONENTS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 HUB_LONG_NAMES = {
     "Fx": "hub drag force (aft)",
@@ -63,3 +65,28 @@ def sum_over_blades(hub_frame_loads, n_blades):
         raise ValueError(f"azimuth count {n_psi} must be a multiple of n_blades = {n_blades}")
     shift = n_psi // n_blades
     return sum(np.roll(hub_frame_loads, -k * shift, axis=0) for k in range(n_blades))
+
+
+def load_scales(rotor):
+    """Physical scale of each of six force/moment components, (lb × 3, ft lb × 3), shape (6,)."""
+    return np.array([rotor.force_scale_lb] * 3 + [rotor.moment_scale_ft_lb] * 3)
+
+
+def nb_vibration_percent(hub_harmonics, n_blades):
+    """N_b/rev hub-load amplitudes in % of the steady thrust (forces) and torque (moments).
+
+    The vibration metric of the paper's Table 2a.
+
+    Parameters
+    ----------
+    hub_harmonics : ndarray, shape (n_h + 1, 2, 6)
+        Harmonics of the total hub loads (any consistent units).
+    n_blades : int
+
+    Returns
+    -------
+    ndarray, shape (6,)
+    """
+    thrust, torque = hub_harmonics[0, 0, 2], -hub_harmonics[0, 0, 5]
+    reference = np.array([thrust] * 3 + [torque] * 3)
+    return 100.0 * amplitude(hub_harmonics)[n_blades] / reference

@@ -240,6 +240,30 @@ class BladeModel:
         lifting = self.aero_weights > 0.0
         return self.span.r[lifting], gamma[:, lifting]
 
+    def aerodynamic_maps(self, psi, q, qd, op):
+        """The inflow and angle-of-attack maps over the disk, on the aerodynamic span.
+
+        Parameters
+        ----------
+        psi : ndarray, shape (Nt,)
+        q, qd : ndarray, shape (Nt, n_modes)
+        op : OperatingPoint
+
+        Returns
+        -------
+        r : ndarray, shape (Na,)
+            The aerodynamic stations (units R).
+        inflow : ndarray, shape (Nt, Na)
+            Total inflow ratio λ (positive down).
+        alpha : ndarray, shape (Nt, Na)
+            Section angle of attack (rad).
+        """
+        lifting = self.aero_weights > 0.0
+        r = self.span.r[lifting]
+        motion = self.motion(q, qd, np.zeros_like(q))
+        alpha = self.aerodynamic_loads(psi, motion, op).alpha[:, lifting]
+        return r, op.inflow(psi, r), alpha
+
     # ------------------------------------------------------------------ equations of motion
     def generalised_force(self, psi, q, qd, op):
         """Right-hand side F of q'' = F(ψ, q, q'), shape (Nt, n_modes)."""

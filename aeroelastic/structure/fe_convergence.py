@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-import xarray as xr
 
+from aeroelastic.results.variables import labelled_dataset
 from aeroelastic.structure.mesh import blade_mesh
 from aeroelastic.structure.modes import PAPER_MODE_COUNTS, modal_basis
 
@@ -49,42 +49,16 @@ def fe_convergence(rotor, element_counts=PAPER_ELEMENT_COUNTS, counts=None, r=No
         values = basis.shapes_at(r)
         for q in shapes:
             shapes[q][i] = getattr(values, q)[:, order].T
-    shape_attrs = {
-        "w": ("R", "flap displacement of the mass-normalised mode"),
-        "v": ("R", "lag displacement of the mass-normalised mode"),
-        "phi": ("rad", "elastic twist of the mass-normalised mode"),
-    }
-    return xr.Dataset(
+    stacked = dict.fromkeys(("frequency", "w", "v", "phi"), ("n_elements",))
+    return labelled_dataset(
+        {"frequency": freq, "relative_change": freq / freq[0] - 1.0, **shapes},
         {
-            "frequency": (
-                ("n_elements", "mode"),
-                freq,
-                {"units": "1/rev", "long_name": "rotating natural frequency"},
-            ),
-            "relative_change": (
-                ("n_elements", "mode"),
-                freq / freq[0] - 1.0,
-                {"units": "1", "long_name": f"frequency change from {element_counts[0]} elements"},
-            ),
-            **{
-                q: (("n_elements", "mode", "r"), shapes[q], {"units": u, "long_name": ln})
-                for q, (u, ln) in shape_attrs.items()
-            },
-        },
-        coords={
-            "n_elements": (
-                "n_elements",
-                element_counts,
-                {"units": "1", "long_name": "number of finite elements"},
-            ),
-            "mode": ("mode", np.arange(len(labels)), {"units": "1", "long_name": "mode number"}),
-            "label": ("mode", labels, {"units": "1", "long_name": "mode label (kind and number)"}),
-            "kind": (
-                "mode",
-                [lab.split()[0] for lab in labels],
-                {"units": "1", "long_name": "mode kind by dominant kinetic energy"},
-            ),
-            "r": ("r", r, {"units": "R", "long_name": "blade station"}),
+            "n_elements": element_counts,
+            "mode": np.arange(len(labels)),
+            "label": labels,
+            "kind": [lab.split()[0] for lab in labels],
+            "r": r,
         },
         attrs={"title": "finite-element convergence of the rotating modes", "rotor": rotor.name},
+        leading=stacked,
     )

@@ -14,8 +14,8 @@ from importlib.metadata import version
 
 import numpy as np
 import scipy.linalg
-import xarray as xr
 
+from aeroelastic.results.variables import labelled_dataset
 from aeroelastic.structure.assembly import (
     SHAPE_QUANTITIES,
     BladeFEModel,
@@ -187,50 +187,17 @@ def _modes_dataset(model, eig, index, r, rotating=True):
     shapes = eig.shapes[:, index]
     rotor = model.rotor
     freq = eig.frequency[index]
-    ds = xr.Dataset(
+    ds = labelled_dataset(
         {
-            "frequency": (
-                "mode",
-                freq,
-                {"units": "1/rev", "long_name": "rotating natural frequency"},
-            ),
-            "frequency_hz": (
-                "mode",
-                freq * rotor.omega_rad_s / (2 * np.pi),
-                {"units": "Hz", "long_name": "rotating natural frequency"},
-            ),
-            "kind": (
-                "mode",
-                np.array(DOF_KINDS)[eig.kind[index]],
-                {"units": "1", "long_name": "mode kind by dominant kinetic energy"},
-            ),
-            "energy_fraction": (
-                ("mode", "dof_kind"),
-                eig.energy[:, index].T,
-                {"units": "1", "long_name": "kinetic energy fraction by DOF kind"},
-            ),
-            "w": (
-                ("mode", "r"),
-                (mats["w"] @ shapes).T,
-                {"units": "R", "long_name": "flap displacement of the mass-normalised mode"},
-            ),
-            "v": (
-                ("mode", "r"),
-                (mats["v"] @ shapes).T,
-                {"units": "R", "long_name": "lag displacement of the mass-normalised mode"},
-            ),
-            "phi": (
-                ("mode", "r"),
-                (mats["phi"] @ shapes).T,
-                {"units": "rad", "long_name": "elastic twist of the mass-normalised mode"},
-            ),
+            "frequency": freq,
+            "frequency_hz": freq * rotor.omega_rad_s / (2 * np.pi),
+            "kind": np.array(DOF_KINDS)[eig.kind[index]],
+            "energy_fraction": eig.energy[:, index].T,
+            "w": (mats["w"] @ shapes).T,
+            "v": (mats["v"] @ shapes).T,
+            "phi": (mats["phi"] @ shapes).T,
         },
-        coords={
-            "mode": ("mode", np.arange(index.size), {"units": "1", "long_name": "mode number"}),
-            "label": ("mode", labels, {"units": "1", "long_name": "mode label (kind and number)"}),
-            "dof_kind": ("dof_kind", list(DOF_KINDS), {"units": "1", "long_name": "DOF kind"}),
-            "r": ("r", r, {"units": "R", "long_name": "blade station"}),
-        },
+        {"mode": np.arange(index.size), "label": labels, "dof_kind": None, "r": r},
         attrs={
             "title": "rotating natural modes of the blade (devices at baseline stiffness)",
             "rotor": rotor.name,

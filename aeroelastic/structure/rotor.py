@@ -452,7 +452,7 @@ class Rotor:
         )
 
     def uniform_blade(self):
-        """The rotor with a uniform blade: flexure ratios 1 and no devices (findings.md §1)."""
+        """The rotor with a uniform blade: flexure ratios 1 and no devices (docs/model.md §1)."""
         return self.scaled_devices(0.0, 0.0, 0.0).with_changes(
             name=f"{self.name} (uniform blade)",
             flexure={

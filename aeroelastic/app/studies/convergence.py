@@ -202,8 +202,8 @@ def flap_mode_convergence_study(
     -------
     xarray.Dataset
         Dimension ``n_modes`` (flap modes): ``hub_vibration`` (% of Fz0 / Mz0),
-        ``hub_vibration_amplitude`` (lb, ft lb), ``Fz0``, ``Mz0``, ``controls``; the input's
-        amplitudes and phases as ``device_amplitude`` / ``device_phase``.
+        ``hub_force_amplitude`` (lb), ``hub_moment_amplitude`` (ft lb), ``Fz0``, ``Mz0``,
+        ``controls``; the input's amplitudes and phases as ``device_amplitude`` / ``device_phase``.
     """
     rotor = study_rotor(rotor)
     if stiffness is None:
@@ -231,7 +231,14 @@ def flap_mode_convergence_study(
         for n in mode_counts
     ]
     results = run_study("flap_mode_convergence", cases, results_dir, executor, max_workers)
-    variables = ["hub_vibration", "hub_vibration_amplitude", "Fz0", "Mz0", "controls"]
+    variables = [
+        "hub_vibration",
+        "hub_force_amplitude",
+        "hub_moment_amplitude",
+        "Fz0",
+        "Mz0",
+        "controls",
+    ]
     ds = stack(
         results,
         "n_modes",
