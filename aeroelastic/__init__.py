@@ -1,11 +1,16 @@
 """rotorvib's aeroelastic analysis: rotor model, blade finite elements, modes, response, trim.
 
 Results are labelled :class:`xarray.Dataset` objects; physical units at the edges,
-nondimensional units (R, 1/Ω, m0) inside. See ``docs/conventions.md``.
+nondimensional units (R, 1/Ω, m0) inside. See ``docs/conventions.md``. The inflow models are
+values (:class:`UniformInflow`, :class:`DreesInflow`, :class:`FreeWake`); ``FreeWake`` loads
+the ``wake`` package on first use, so that ``import aeroelastic`` does not.
 """
 
 __version__ = "0.1.0"
 
+import importlib
+
+from aeroelastic.aero.inflow import DreesInflow, UniformInflow
 from aeroelastic.control.optimize import optimize_stiffness
 from aeroelastic.errors import RotorConfigError, TrimError
 from aeroelastic.flight import FlightCondition, SolverSettings
@@ -14,16 +19,26 @@ from aeroelastic.structure.modes import PAPER_MODE_COUNTS, ModalBasis, modal_bas
 from aeroelastic.structure.rotor import Rotor, load_rotor, rotor_from_dict
 from aeroelastic.trim.solve import solve
 
+
+def __getattr__(name):
+    if name == "FreeWake":  # PEP 562: the wake package loads with its first use
+        return importlib.import_module("aeroelastic.aero.free_wake").FreeWake
+    raise AttributeError(f"module 'aeroelastic' has no attribute {name!r}")
+
+
 __all__ = [
     "DEVICES",
     "PAPER_MODE_COUNTS",
+    "DreesInflow",
     "FlightCondition",
+    "FreeWake",
     "ModalBasis",
     "Rotor",
     "RotorConfigError",
     "SolverSettings",
     "StiffnessSchedule",
     "TrimError",
+    "UniformInflow",
     "load_rotor",
     "modal_basis",
     "natural_modes",

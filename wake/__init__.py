@@ -13,6 +13,11 @@ Public API
 """
 
 import importlib
+import os
+
+# Taichi prints a version banner when it is imported, in every worker process too: off unless
+# the user asks for it (ENABLE_TAICHI_HEADER_PRINT=1).
+os.environ.setdefault("ENABLE_TAICHI_HEADER_PRINT", "False")
 
 from wake.errors import WakeConvergenceError, WakeInputError
 from wake.settings import WakeSettings

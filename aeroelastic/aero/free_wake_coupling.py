@@ -147,7 +147,12 @@ def solve_with_free_wake(problem, relaxation, coupling=None, progress=False):
     if coupling.coarse_dpsi_deg > fine.dpsi_deg:
         stages.insert(0, replace(fine, dpsi_deg=coupling.coarse_dpsi_deg))
     history["coarse_converged"] = True
-    bar = tqdm(desc="free wake", disable=not progress, leave=False)
+    bar = tqdm(
+        desc="free-wake outer iterations",
+        total=coupling.max_iterations * len(stages),  # at most; it stops when converged
+        disable=not progress,
+        leave=False,
+    )
     try:
         for settings in stages:
             converged, problem, state, trim_history = _iterate(
@@ -230,11 +235,11 @@ def _iterate(problem, relaxation, state, settings, coupling, history, bar):
         history["controls_change_deg"].append(control_change)
         history["wake_iterations"].append(int(wake.attrs["iterations"]))
         history["wake_dpsi_deg"].append(float(settings.dpsi_deg))
-        bar.set_postfix(
+        bar.set_postfix(  # each test against its tolerance: converged when both are below
             dpsi=f"{settings.dpsi_deg:g}",
             omega=f"{omega:g}",
-            inflow=f"{change:.1e}",
-            controls=f"{control_change:.2e}",
+            inflow=f"{error:.1e}<{coupling.inflow_tolerance:g}?",
+            controls=f"{control_change:.1e}<{coupling.controls_tolerance_deg:g}deg?",
         )
         bar.update()
         if error < coupling.inflow_tolerance and control_change < coupling.controls_tolerance_deg:

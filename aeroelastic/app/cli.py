@@ -22,6 +22,15 @@ COMMANDS = {}
 EXIT_BAD_INPUT = 2
 
 
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Shows each option's default, except where it has none or its help already says it."""
+
+    def _get_help_string(self, action):
+        if action.default in (None, False) or "default" in (action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
+
+
 def command(name, help):
     """Register ``configure(parser) -> run(args) -> int`` as the subcommand ``name``."""
 
@@ -109,8 +118,14 @@ def solve_command(parser):
 
     _add_rotor_argument(parser)
     parser.add_argument("--mu", type=float, required=True, help="advance ratio, 0 to 0.5")
-    parser.add_argument("--inflow", choices=sorted(INFLOW_MODELS), default="drees")
-    parser.add_argument("--stiffness", help="device stiffness schedule file (TOML)")
+    parser.add_argument(
+        "--inflow", choices=sorted(INFLOW_MODELS), default="drees", help="inflow model"
+    )
+    parser.add_argument(
+        "--stiffness",
+        help="device stiffness schedule: a schedule TOML file (docs/schedule_file.md) or the "
+        "netCDF file of rotorvib optimize --out (its optimal schedule)",
+    )
     parser.add_argument(
         "--modes",
         type=_modes_counts,
@@ -123,7 +138,6 @@ def solve_command(parser):
     def run(args):
         from aeroelastic.flight import FlightCondition, SolverSettings
         from aeroelastic.results.netcdf_io import write_dataset
-        from aeroelastic.structure.schedule_file import read_schedule
         from aeroelastic.trim.solve import solve
 
         if args.out and not Path(args.out).resolve().parent.is_dir():
@@ -134,7 +148,7 @@ def solve_command(parser):
             settings = SolverSettings(n_elements=args.elements, **overrides)
         except ValueError as exc:
             parser.error(str(exc))
-        schedule = read_schedule(args.stiffness) if args.stiffness else None
+        schedule = _read_stiffness(args.stiffness) if args.stiffness else None
         ds = solve(
             args.rotor,
             flight,
@@ -152,13 +166,36 @@ def solve_command(parser):
     return run
 
 
+def _read_stiffness(path):
+    """The schedule of ``--stiffness``: a schedule TOML file, or an optimal-control netCDF file."""
+    from aeroelastic.control.dataset import optimal_schedule
+    from aeroelastic.results.netcdf_io import read_dataset
+    from aeroelastic.structure.schedule_file import read_schedule
+
+    with open(path, "rb") as f:
+        netcdf = f.read(8) == b"\x89HDF\r\n\x1a\n"  # netCDF-4 is HDF5
+    if not netcdf:
+        return read_schedule(path)
+    try:
+        return optimal_schedule(read_dataset(path))
+    except InputError as exc:
+        raise InputError(f"--stiffness {path}: {exc}") from None
+
+
 def _solution_report(ds):
     """Text report of a solution: controls, and the N_b/rev hub loads beside the paper's."""
     from aeroelastic.app.paper import paper_hub_vibration
 
+    newton = ds.sizes["trim_iteration"] - 1
+    trimmed = f"trimmed in {newton} Newton iterations"
+    if "coupling_iteration" in ds.sizes:  # each outer iteration re-trims from the last one
+        trimmed = (
+            f"trimmed with the free wake in {ds.sizes['coupling_iteration']} outer iterations "
+            f"(the last re-trim took {newton} Newton iterations)"
+        )
     lines = [
         f"{ds.attrs['rotor']}: mu = {ds.attrs['mu']}, {ds.attrs['inflow_model']} inflow, modes "
-        f"{ds.attrs['settings_modes']}; trimmed in {ds.sizes['trim_iteration'] - 1} iterations "
+        f"{ds.attrs['settings_modes']}; {trimmed} "
         f"(residual {float(ds.trim_residual[-1]):.1e} of the weight)",
         "",
         f"{'control':<10}{'deg':>9}",
@@ -254,9 +291,11 @@ def optimize_command(parser):
 
     _add_rotor_argument(parser)
     parser.add_argument("--mu", type=float, required=True, help="advance ratio, 0 to 0.5")
-    parser.add_argument("--inflow", choices=sorted(INFLOW_MODELS), default="drees")
     parser.add_argument(
-        "--devices", default="flap,lag", help="controlled devices, e.g. flap,lag (default)"
+        "--inflow", choices=sorted(INFLOW_MODELS), default="drees", help="inflow model"
+    )
+    parser.add_argument(
+        "--devices", default="flap,lag", help="controlled devices, comma-separated"
     )
     parser.add_argument(
         "--harmonics",
@@ -266,7 +305,7 @@ def optimize_command(parser):
         "3,4 for torsion)",
     )
     parser.add_argument(
-        "--input-weight", type=float, default=1.0, help="the paper's W_k (W_k = W I; default 1)"
+        "--input-weight", type=float, default=1.0, help="the paper's W_k (W_k = W I)"
     )
     parser.add_argument(
         "--bounds",
@@ -279,15 +318,23 @@ def optimize_command(parser):
         "--workers", type=_positive_int, default=None, help="worker processes (default: all cores)"
     )
     parser.add_argument("--out", help="write the control dataset to this netCDF file")
+    parser.add_argument(
+        "--schedule-out",
+        help="write the optimal stiffness schedule to this TOML file "
+        "(what rotorvib solve --stiffness reads)",
+    )
 
     def run(args):
+        from aeroelastic.control.dataset import optimal_schedule
         from aeroelastic.control.optimize import optimize_stiffness
         from aeroelastic.executor import SerialExecutor, local_pool
         from aeroelastic.flight import FlightCondition
-        from aeroelastic.results.netcdf_io import write_dataset
+        from aeroelastic.results.netcdf_io import write_dataset, write_text
+        from aeroelastic.structure.schedule_file import schedule_to_toml
 
-        if args.out and not Path(args.out).resolve().parent.is_dir():
-            parser.error(f"--out {args.out}: the directory does not exist")
+        for option, path in (("--out", args.out), ("--schedule-out", args.schedule_out)):
+            if path and not Path(path).resolve().parent.is_dir():
+                parser.error(f"{option} {path}: the directory does not exist")
         try:
             flight = FlightCondition(mu=args.mu)
         except ValueError as exc:
@@ -317,6 +364,9 @@ def optimize_command(parser):
         if args.out:
             write_dataset(ds, args.out)
             print(f"wrote {args.out}")
+        if args.schedule_out:
+            write_text(schedule_to_toml(optimal_schedule(ds)), args.schedule_out)
+            print(f"wrote {args.schedule_out} (rotorvib solve --stiffness {args.schedule_out})")
         return 0
 
     return run
@@ -424,12 +474,16 @@ def reproduce_command(parser):
     parser.add_argument(
         "--workers", type=_positive_int, default=None, help="worker processes (default: all cores)"
     )
+    from aeroelastic.app.reproduce import STUDIES
+
     parser.add_argument(
-        "--studies", default=None, help="comma-separated subset of the studies (default: all)"
+        "--studies",
+        default=None,
+        help=f"comma-separated subset of the studies (default: all): {', '.join(STUDIES)}",
     )
 
     def run(args):
-        from aeroelastic.app.reproduce import STUDIES, inflow_note, reproduce
+        from aeroelastic.app.reproduce import inflow_note, reproduce
 
         names = None if args.studies is None else [n.strip() for n in args.studies.split(",")]
         unknown = sorted(set(names or ()) - set(STUDIES))
@@ -450,20 +504,30 @@ def reproduce_command(parser):
 
 def build_parser():
     """The argument parser with every registered subcommand."""
+    from aeroelastic import __version__
+
     parser = argparse.ArgumentParser(
         prog="rotorvib",
         description="Rotor aeroelastic analysis with controllable-stiffness devices",
     )
+    parser.add_argument("--version", action="version", version=f"rotorvib {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (help_text, configure) in COMMANDS.items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
-        p.set_defaults(run=configure(p))
+        p = sub.add_parser(
+            name,
+            help=help_text,
+            description=help_text,
+            formatter_class=_HelpFormatter,
+        )
+        p.set_defaults(run=configure(p), parser=p)
     return parser
 
 
 def main(argv=None):
     """Entry point of the ``rotorvib`` console script; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    args, unknown = build_parser().parse_known_args(argv)
+    if unknown:  # a mistyped option: the subcommand's usage, not the top level's
+        args.parser.error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
         return args.run(args)
     except InputError as exc:

@@ -33,7 +33,7 @@ from aeroelastic.app.studies.cases import check_inflow, study_rotor, study_setti
 from aeroelastic.app.studies.runner import Case, run_study
 from aeroelastic.executor import SerialExecutor, local_pool
 from aeroelastic.flight import FlightCondition
-from aeroelastic.results.netcdf_io import write_dataset
+from aeroelastic.results.netcdf_io import save_figure, write_dataset, write_text
 from aeroelastic.trim.solve import solve
 
 #: The inflow model of the paper's Sec. IV.C (Tables 2–7, Figs. 9–18).
@@ -273,7 +273,7 @@ def _run_one(study, out, quick, inflow, executor):
         outcome = StudyOutcome(study, 0.0, {k: f(ds) for k, f in study.tables.items()})
         for name, draw in study.figures.items():
             path = out / "figures" / f"{name}.png"
-            draw(ds).savefig(path, dpi=90)
+            save_figure(draw(ds), path, dpi=90)
             outcome.figures.append(path.relative_to(out))
     except Exception as exc:  # reported as failed, with its error, and the run goes on
         outcome = StudyOutcome(
@@ -443,7 +443,7 @@ def reproduce(out, quick=False, inflow=PAPER_INFLOW, workers=None, names=None, p
                 time.perf_counter() - start,
                 pending=names[k + 1 :],
             )
-            (out / "report.md").write_text(text)  # after each study: a partial run is reported
+            write_text(text, out / "report.md")  # after each study: a partial run is reported
     finally:
         executor.shutdown()
     return outcomes

@@ -11,7 +11,9 @@ import json
 import numpy as np
 
 from aeroelastic import __version__
+from aeroelastic.control.inputs import ControlInputs
 from aeroelastic.control.law import INDEX_SCALE, quadratic_index
+from aeroelastic.errors import InputError
 from aeroelastic.loads.hub_loads import HUB_COMPONENTS
 from aeroelastic.results.solution import stacked_loads
 from aeroelastic.results.variables import labelled_dataset
@@ -174,3 +176,30 @@ def control_dataset(
         **settings_attrs,
     }
     return labelled_dataset(data_vars, coords, attrs)
+
+
+def optimal_schedule(ds):
+    """The device stiffness schedule of an optimal control's final input.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A dataset of :func:`control_dataset` (``inputs`` attribute, ``u_optimal``).
+
+    Returns
+    -------
+    StiffnessSchedule
+        The schedule whose trimmed solution is the dataset's controlled one.
+
+    Raises
+    ------
+    InputError
+        If ``ds`` is not an optimal-control dataset.
+    """
+    if "u_optimal" not in ds or "inputs" not in ds.attrs:
+        raise InputError(
+            "not an optimal-control dataset (no u_optimal): give a schedule TOML file, or the "
+            "dataset rotorvib optimize --out wrote"
+        )
+    layout = ControlInputs.from_mapping(json.loads(ds.attrs["inputs"]))
+    return layout.schedule(ds.u_optimal.values)

@@ -22,6 +22,7 @@ import math
 import numpy as np
 from tqdm.auto import tqdm
 
+from aeroelastic.aero.inflow import inflow_model
 from aeroelastic.control.dataset import BOUND_SAMPLES, control_dataset
 from aeroelastic.control.inputs import ControlInputs
 from aeroelastic.control.law import (
@@ -110,8 +111,8 @@ def optimize_stiffness(
     inputs : dict, optional
         Controlled harmonics per device, ``{device: [n, ...]}``; default
         :data:`DEFAULT_INPUTS` (2, 3/rev flap and lag, the paper's Table 6).
-    inflow : str
-        Inflow model name (:data:`aeroelastic.trim.solve.INFLOW_MODELS`).
+    inflow : str or aeroelastic.aero.inflow.InflowModel
+        Inflow model, or its name (:data:`aeroelastic.aero.inflow.INFLOW_MODELS`).
     input_weight : float or ndarray
         The paper's W_k: a number (W_k = w I) or a (n_u, n_u) matrix; J_u = 100 uᵀW_k u with u
         in fractions of K̄ (see :mod:`aeroelastic.control.law` for why the factor 100).
@@ -161,20 +162,25 @@ def optimize_stiffness(
     psi_bound = 2.0 * np.pi * np.arange(BOUND_SAMPLES) / BOUND_SAMPLES
     delta = layout.delta_matrix(psi_bound).reshape(-1, layout.size)
 
-    def solutions(points, pool):
-        # the trimmed solution of each schedule: solve(rotor, flight, inflow, schedule, ...)
+    inflow_name = inflow_model(inflow).name  # an unknown name fails here, before any solve
+
+    def solutions(points, pool, what):
+        # the trimmed solution of each schedule: solve(rotor, flight, inflow, schedule, ...),
+        # with a bar over them that advances as each finishes (in this process or a worker)
         case = functools.partial(solve, rotor, flight, inflow, settings=settings)
-        return run_cases(case, [layout.schedule(u) for u in points], executor=pool)
+        schedules = [layout.schedule(u) for u in points]
+        return run_cases(case, schedules, executor=pool, progress=what if progress else None)
 
     with _pool(executor, 2 * layout.size if difference == "central" else layout.size) as pool:
-        baseline = solutions([np.zeros(layout.size)], pool)[0]
+        baseline = solutions([np.zeros(layout.size)], pool, "baseline solution")[0]
         reference = np.repeat([float(baseline.Fz0), float(baseline.Mz0)], 3)
         z_base = hub_outputs(baseline, reference)
         w_z = vibration_weights(z_base)
 
         def identify(u, z):
             points = perturbed_inputs(u, perturbation, difference)
-            z_points = [hub_outputs(s, reference) for s in solutions(points, pool)]
+            columns = solutions(points, pool, f"transfer matrix: {len(points)} solutions")
+            z_points = [hub_outputs(s, reference) for s in columns]
             return transfer_matrix(z_points, z, perturbation, difference)
 
         u_hist, z_hist, predicted, change = [np.zeros(layout.size)], [z_base], [INDEX_SCALE], [0]
@@ -190,7 +196,7 @@ def optimize_stiffness(
                 u = optimal_input(transfer, offset, w_z, w_u)
             else:
                 u = bounded_optimal_input(transfer, offset, w_z, w_u, delta, bounds, u_hist[-1])
-            current = solutions([u], pool)[0]
+            current = solutions([u], pool, f"solution at input {k}")[0]
             z = hub_outputs(current, reference)
             predicted.append(quadratic_index(offset + transfer @ u, w_z))
             step = np.sqrt(quadratic_index(z - z_hist[-1], w_z) / INDEX_SCALE)
@@ -217,7 +223,7 @@ def optimize_stiffness(
         z_change=np.array(change),
         converged=converged,
         options={
-            "inflow_model": inflow,
+            "inflow_model": inflow_name,
             "input_weight_Wk": np.asarray(input_weight, dtype=float).tolist(),
             "bounds": "none" if bounds is None else list(bounds),
             "iterations_requested": iterations,

@@ -10,6 +10,7 @@ import sys
 from itertools import groupby
 from pathlib import Path
 
+from aeroelastic.results.netcdf_io import write_text
 from aeroelastic.results.variables import VARIABLES
 
 _HEADER = """# Glossary of dataset variables
@@ -50,7 +51,7 @@ def main(argv=None):
     """Write the glossary to the path given (default ``docs/glossary.md``)."""
     argv = sys.argv[1:] if argv is None else argv
     path = Path(argv[0] if argv else "docs/glossary.md")
-    path.write_text(glossary_markdown(), encoding="utf-8")
+    write_text(glossary_markdown(), path)
     print(f"wrote {path}")
 
 

@@ -1,9 +1,9 @@
-"""Atomic netCDF output of result datasets (h5netcdf engine).
+"""Atomic output of results: netCDF datasets (h5netcdf engine), text files and figures.
 
-A dataset is written to a temporary file in the target's directory and moved over the target
-with ``os.replace``, so a reader never sees a half-written file and an interrupted write leaves
-the previous file intact. Attributes are made netCDF-safe first (netCDF attributes hold strings,
-numbers and 1-D numeric arrays only).
+Every file is written to a temporary file in the target's directory and moved over the target
+with ``os.replace`` (:func:`atomic_path`), so a reader never sees a half-written file and an
+interrupted write leaves the previous file intact. Dataset attributes are made netCDF-safe
+first (netCDF attributes hold strings, numbers and 1-D numeric arrays only).
 """
 
 from __future__ import annotations
@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import os
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -47,6 +48,32 @@ def netcdf_safe(ds):
     return out
 
 
+@contextmanager
+def atomic_path(path):
+    """A temporary path beside ``path`` to write to; moved over ``path`` when the block succeeds.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Target file; its directory must exist.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file (removed if the block raises).
+    """
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        os.chmod(tmp, 0o644)  # mkstemp creates 0600; results are meant to be shared
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
 def write_dataset(ds, path):
     """Write ``ds`` to ``path`` as netCDF-4 (h5netcdf), atomically.
 
@@ -61,16 +88,23 @@ def write_dataset(ds, path):
     pathlib.Path
         The path written.
     """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         netcdf_safe(ds).to_netcdf(tmp, engine="h5netcdf")
-        os.chmod(tmp, 0o644)  # mkstemp creates 0600; results are meant to be shared
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    return Path(path)
+
+
+def write_text(text, path):
+    """Write ``text`` (UTF-8) to ``path`` atomically; returns the path."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return Path(path)
+
+
+def save_figure(figure, path, **savefig):
+    """Save a Matplotlib figure to ``path`` atomically (format from its suffix); returns it."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        figure.savefig(tmp, format=path.suffix.lstrip(".") or "png", **savefig)
     return path
 
 

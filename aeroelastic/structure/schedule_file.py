@@ -75,13 +75,20 @@ def read_schedule(path):
 
 
 def schedule_to_toml(schedule):
-    """The schedule as file text (amplitudes in % of K̄, phases in degrees)."""
+    """The schedule as file text: cos/sin parts in % of K̄ at full precision (a file read back
+    gives the same schedule to round-off), amplitude and phase as a comment on each line."""
     amplitude, phase = schedule.amplitude_phase(degrees=True)
-    lines = ["# Device stiffness schedule: K(psi) = Kbar [1 + sum_n A_n sin(n psi + phase_n)]"]
+    lines = [
+        "# Device stiffness schedule: K(psi) = Kbar [1 + sum_n (c_n cos n psi + s_n sin n psi)]",
+        "# = Kbar [1 + sum_n A_n sin(n psi + phase_n)]; cos_pct, sin_pct: c_n, s_n in % of Kbar",
+    ]
     for d, device in enumerate(DEVICES):
         rows = [
-            f"{n} = {{ amplitude_pct = {100 * a:.6g}, phase_deg = {p:.6g} }}"
-            for n, a, p in zip(schedule.harmonics, amplitude[d], phase[d], strict=True)
+            f"{n} = {{ cos_pct = {float(100 * c)!r}, sin_pct = {float(100 * s)!r} }}"
+            f"  # A = {100 * a:.4g} %, phase = {p:.4g} deg"
+            for n, (c, s), a, p in zip(
+                schedule.harmonics, schedule.coefficients[d], amplitude[d], phase[d], strict=True
+            )
             if a > 0.0
         ]
         if rows:
