@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: venv test demo bench lint notebooks clean
+.PHONY: venv test demo bench lint notebooks lab clean
 
 venv: $(STAMP)
 
@@ -31,6 +31,16 @@ demo: $(STAMP)
 	print(paper_comparison.table2a_hub_vibration(netcdf_io.read_dataset('build/demo/baseline.nc')).round(2))"
 	@echo "== mu = 0.3 optimal 2,3/rev flap + lag stiffness beside the paper's Table 6 ($(DEMO_NOTE))"
 	$(BIN)/rotorvib optimize --mu 0.3 --inflow $(INFLOW) --devices flap,lag
+
+# The study notebooks run with their outputs into build/notebooks/ (quick, Drees inflow: about
+# 2 minutes); NOTEBOOKS_ARGS="--full --inflow free-wake" for the paper's resolution.
+notebooks: $(STAMP)
+	$(BIN)/python study_notebooks/build_notebooks.py --execute build/notebooks $(NOTEBOOKS_ARGS)
+
+# JupyterLab on the study notebooks (installs the notebooks extra: jupyterlab, ipywidgets).
+lab: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e ".[notebooks]"
+	$(BIN)/jupyter lab study_notebooks
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

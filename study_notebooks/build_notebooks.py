@@ -277,11 +277,53 @@ def notebook_text(stem):
     return nbformat.writes(build(stem)) + "\n"
 
 
-def main():
+def execute(stem, results_dir, quick=True, inflow="drees", timeout=600):
+    """Run one notebook with its parameters (papermill style: a cell injected after the
+    parameters cell) and return it with its outputs.
+
+    Parameters
+    ----------
+    stem : str
+        A key of :data:`NOTEBOOKS`.
+    results_dir : str or os.PathLike
+        Where the studies write and reload their cases (also the kernel's working directory).
+    quick, inflow
+        The parameters ``QUICK`` and ``INFLOW``.
+    timeout : float
+        Seconds a cell may run.
+    """
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(HERE / f"{stem}.ipynb", as_version=4)
+    at = next(i for i, c in enumerate(nb.cells) if "parameters" in c.metadata.get("tags", []))
+    injected = f"QUICK = {quick!r}\nINFLOW = {inflow!r}\nRESULTS_DIR = {str(results_dir)!r}"
+    nb.cells.insert(at + 1, nbformat.v4.new_code_cell(injected))
+    resources = {"metadata": {"path": str(results_dir)}}
+    NotebookClient(nb, timeout=timeout, kernel_name="python3", resources=resources).execute()
+    return nb
+
+
+def main(argv=None):
+    """Write the notebooks; with ``--execute DIR`` also run them into DIR with their outputs."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--execute", metavar="DIR", help="run the notebooks into DIR")
+    parser.add_argument("--full", action="store_true", help="the paper's resolution (QUICK off)")
+    parser.add_argument("--inflow", default="drees", help="INFLOW of the mu = 0.3 studies")
+    args = parser.parse_args(argv)
     for stem in NOTEBOOKS:
         path = HERE / f"{stem}.ipynb"
         path.write_text(notebook_text(stem))
         print(f"wrote {path}")
+    if args.execute is None:
+        return
+    out = Path(args.execute).resolve()
+    (out / "results").mkdir(parents=True, exist_ok=True)
+    for stem in NOTEBOOKS:  # in order: a later notebook reloads the cases an earlier computed
+        nb = execute(stem, out / "results", quick=not args.full, inflow=args.inflow)
+        nbformat.write(nb, out / f"{stem}.ipynb")
+        print(f"ran {out / stem}.ipynb")
 
 
 if __name__ == "__main__":

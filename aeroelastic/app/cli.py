@@ -294,9 +294,7 @@ def optimize_command(parser):
     parser.add_argument(
         "--inflow", choices=sorted(INFLOW_MODELS), default="drees", help="inflow model"
     )
-    parser.add_argument(
-        "--devices", default="flap,lag", help="controlled devices, comma-separated"
-    )
+    parser.add_argument("--devices", default="flap,lag", help="controlled devices, comma-separated")
     parser.add_argument(
         "--harmonics",
         type=_int_list,

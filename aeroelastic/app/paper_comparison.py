@@ -70,7 +70,14 @@ def table2b_root_loads(ds):
             paper = abs(t[str(c)][t["harmonic"].index(n)])
             rows.append((str(c), n, ours, paper, ours / paper))
     return pd.DataFrame(
-        rows, columns=["load", "harmonic", "ours x1e4", "paper |value|", "ours / paper"]
+        rows,
+        columns=[
+            "load",
+            "harmonic",
+            "ours [1e-4 nondim.]",
+            "paper, abs. value [as printed]",
+            "ours / paper [-]",
+        ],
     ).set_index(["load", "harmonic"])
 
 
@@ -165,19 +172,20 @@ def index_table(ds):
     """J_z, J_u and the stiffness range of each case (Tables 3–6, Fig. 10), beside the paper."""
     frame = pd.DataFrame(
         {
-            "J_z": ds.J_z_final.values,
-            "paper J_z": ds.paper_J_z.values if "paper_J_z" in ds else np.nan,
+            "J_z [-]": ds.J_z_final.values,
+            "paper J_z [-]": ds.paper_J_z.values if "paper_J_z" in ds else np.nan,
             "J_z reduction [%]": ds.J_z_reduction.values,
-            "J_u": ds.J_u_final.values,
-            "converged": ds.converged.values.astype(bool),
+            "J_u [-]": ds.J_u_final.values,
+            # the control iteration stops when z stops changing, else after its budget
+            "z settled": np.where(ds.converged.values.astype(bool), "yes", "no: budget used"),
         },
         index=pd.Index([str(c) for c in ds.case.values], name="case"),
     )
-    frame["paper reduction [%]"] = 100.0 - frame["paper J_z"]
+    frame["paper reduction [%]"] = 100.0 - frame["paper J_z [-]"]
     for side in ("min", "max"):  # the range over the controlled devices
         frame[f"K {side} [% Kbar]"] = getattr(ds[f"stiffness_{side}"], side)("device").values
         name = f"paper_stiffness_{side}"
-        frame[f"paper K {side}"] = ds[name].values if name in ds else np.nan
+        frame[f"paper K {side} [% Kbar]"] = ds[name].values if name in ds else np.nan
     return frame
 
 
@@ -188,7 +196,7 @@ def root_load_table(ds):
     for n in one.harmonic.values:
         ours = one.root_load_change.sel(harmonic=n).values
         paper = ds.paper_root_load_change.sel(harmonic=n).values
-        frame[f"{n}/rev ours"], frame[f"{n}/rev paper"] = ours, paper
+        frame[f"{n}/rev ours [%]"], frame[f"{n}/rev paper [%]"] = ours, paper
     return pd.DataFrame(frame, index=pd.Index(one.root_component.values, name="load"))
 
 
@@ -201,6 +209,7 @@ def flap_mode_table(ds):
     """
     frame = ds.hub_vibration.to_pandas()
     frame.index.name = "flap modes"
+    frame.columns = [f"{c} [%]" for c in frame.columns]
     frame["max change from previous [% pts]"] = frame.diff().abs().max(axis=1)
     return frame
 
@@ -213,10 +222,10 @@ def flexure_table(ds):
     """
     lo, hi = paper_tables()["robustness"]["J_z_reduction_pct"]
     columns = {
-        "J_z_baseline_common": "J_z uncontrolled",
-        "J_z_controlled_common": "J_z controlled",
+        "J_z_baseline_common": "J_z uncontrolled [-]",
+        "J_z_controlled_common": "J_z controlled [-]",
         "J_z_reduction": "reduction [%]",
-        "J_u_final": "J_u",
+        "J_u_final": "J_u [-]",
     }
     frame = ds[list(columns)].reset_coords(drop=True).to_dataframe().rename(columns=columns)
     frame["paper reduction [%]"] = f"{lo}-{hi}"
@@ -228,12 +237,12 @@ def forward_speed_table(ds):
     the flap + lag optimum, beside the paper's values read from its text."""
     return pd.DataFrame(
         {
-            "J_z uncontrolled": ds.J_z_baseline_common.values,
-            "paper uncontrolled": ds.paper_J_z_baseline.values,
-            "J_z controlled": ds.J_z_controlled_common.values,
+            "J_z uncontrolled [-]": ds.J_z_baseline_common.values,
+            "paper uncontrolled [-]": ds.paper_J_z_baseline.values,
+            "J_z controlled [-]": ds.J_z_controlled_common.values,
             "reduction [%]": ds.J_z_reduction.values,
             "paper reduction [%]": ds.paper_J_z_reduction.values,
-            "J_u": ds.J_u_final.values,
+            "J_u [-]": ds.J_u_final.values,
         },
         index=pd.Index(ds.mu.values, name="mu"),
     )

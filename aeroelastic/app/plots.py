@@ -15,6 +15,53 @@ from matplotlib.figure import Figure
 BASELINE, CONTROLLED, PAPER = "tab:blue", "tab:orange", "0.55"
 
 
+#: Readable names of the studies' cases (the case labels are file-name safe ids).
+CASE_NAMES = {
+    "flap": "flap device alone",
+    "lag": "lag device alone",
+    "torsion": "torsion device alone",
+    "flap+lag": "flap + lag devices",
+}
+
+
+def case_name(case):
+    """A study case in words: ``torsion_2K_W0.015`` → "torsion device alone, 2 K̄, W = 0.015"."""
+    device, *options = str(case).split("_")
+    words = [CASE_NAMES.get(device, device)]
+    for option in options:
+        if option.startswith("W"):
+            words.append(f"$W$ = {option[1:]}")
+        elif option.endswith("K"):
+            words.append(rf"{option[:-1]} $\bar K$")
+        else:
+            words.append(option)
+    return ", ".join(words)
+
+
+def caveat(ds):
+    """What a figure must carry when it leaves the report: μ and the inflow model.
+
+    "μ = 0.3, Drees inflow (stand-in for the paper's free wake)"; empty for a structural study.
+    """
+    inflow = ds.attrs.get("inflow_model")
+    if inflow is None:
+        return ""
+    note = "the paper's" if inflow == "free-wake" else "stand-in for the paper's free wake"
+    inflow = "Drees" if inflow == "drees" else inflow
+    mu = f"μ = {float(ds.attrs['mu']):g}, " if "mu" in ds.attrs else ""
+    return f"{mu}{inflow} inflow ({note})"
+
+
+def _title(ax_or_fig, text, ds):
+    """Set a title with the figure's caveat on a second line."""
+    note = caveat(ds)
+    full = f"{text}\n{note}" if note else text
+    if hasattr(ax_or_fig, "suptitle"):
+        ax_or_fig.suptitle(full)
+    else:
+        ax_or_fig.set_title(full)
+
+
 def _label(da):
     """Axis label from a variable's long_name and units."""
     units = da.attrs.get("units", "")
@@ -45,15 +92,16 @@ def plot_frequency_convergence(ds):
     ax.set_xlabel(_label(ds.n_elements))
     ax.set_ylabel("frequency [/rev]")
     ax.set_title("Rotating natural frequencies vs element count (dashed: paper's Table 1)")
-    ax.legend(ncol=2, fontsize="small")
+    ax.legend(fontsize="small", loc="center left", bbox_to_anchor=(1.01, 0.5))  # off the curves
     return fig
 
 
 def plot_mode_shapes(ds, kind="flap"):
     """Figs. 6 and 7: the mode shapes of one kind for each mesh, overlaid.
 
-    Shapes are signed so that the largest deflection is positive (an eigenvector's sign is
-    arbitrary, and may differ between meshes).
+    Shapes are signed so that the tip deflection is positive (an eigenvector's sign is
+    arbitrary, and may differ between meshes; a rule on the largest deflection is ambiguous
+    for a shape whose two extremes are of equal size, as torsion 2's).
 
     Parameters
     ----------
@@ -68,7 +116,11 @@ def plot_mode_shapes(ds, kind="flap"):
     for ax, mode in zip(axes, modes, strict=True):
         for n in ds.n_elements.values:
             shape = ds[component].sel(mode=mode, n_elements=n).values
-            shape = shape * np.sign(shape[np.argmax(np.abs(shape))])
+            tip = shape[np.argmax(ds.r.values)]
+            reference = (
+                tip if abs(tip) > 1e-3 * np.abs(shape).max() else shape[np.argmax(abs(shape))]
+            )
+            shape = shape * np.sign(reference)
             ax.plot(ds.r, shape, label=f"{n} elements")
         ax.set_title(str(ds.label.sel(mode=mode).values))
         ax.set_xlabel("r / R")
@@ -90,9 +142,9 @@ def plot_flap_mode_convergence(ds):
     for c in ds.component.values:
         ax.plot(ds.n_modes, ds.hub_vibration.sel(component=c), marker="o", label=str(c))
     ax.set_xlabel(_label(ds.n_modes))
-    ax.set_ylabel("4/rev hub load [% of Fz0 or Mz0]")
+    ax.set_ylabel(r"4/rev hub load [% of $F_z^0$ or $M_z^0$]")
     ax.set_xticks(ds.n_modes.values)
-    ax.set_title("Hub loads vs number of flap modes, fixed optimal flap input")
+    _title(ax, "Hub loads vs number of flap modes, fixed optimal flap input", ds)
     ax.legend(ncol=3, fontsize="small")
     return fig
 
@@ -142,17 +194,17 @@ def plot_hub_vibration_bars(ds, case):
     for k, (values, style) in enumerate(series):  # side by side, centred on each component
         left.bar(x + (k - (len(series) - 1) / 2) * width, values, width, **style)
     left.set_xticks(x, components)
-    left.set_ylabel("N_b/rev hub load [% of Fz0 or Mz0]")
+    left.set_ylabel(r"$N_b$/rev hub load [% of $F_z^0$ or $M_z^0$]")
     left.legend(fontsize="small")
     right.bar(x - 0.2, one.hub_vibration_change, 0.4, color=CONTROLLED, label="ours")
     paper = _paper_change(one)
-    if paper is not None:
+    if paper is not None and np.any(np.isfinite(paper)):  # no legend entry without a bar
         right.bar(x + 0.2, paper, 0.4, color=PAPER, label="paper")
     right.axhline(0.0, color="k", lw=0.8)
     right.set_xticks(x, components)
     right.set_ylabel("change from the baseline [%]")
     right.legend(fontsize="small")
-    fig.suptitle(f"Hub vibration, {case}: J_z = {float(one.J_z_final):.1f}")
+    _title(fig, f"Hub vibration, {case_name(case)}: $J_z$ = {float(one.J_z_final):.1f}", ds)
     return fig
 
 
@@ -182,11 +234,11 @@ def plot_stiffness_history(ds, case):
                 label="paper's range" if name.endswith("min") else None,
             )
     ax.axhline(100.0, color="k", lw=0.6)
-    ax.set_xlabel("azimuth ψ [deg]")
-    ax.set_ylabel("K(ψ) [% of K̄]")
+    ax.set_xlabel(r"azimuth $\psi$ [deg]")
+    ax.set_ylabel(r"$K(\psi)$ [% of $\bar K$]")
     ax.set_xlim(0.0, 360.0)
     ax.set_xticks(np.arange(0, 361, 90))
-    ax.set_title(f"Device stiffness over one revolution, {case}")
+    _title(ax, f"Device stiffness over one revolution, {case_name(case)}", ds)
     ax.legend(fontsize="small")
     return fig
 
@@ -236,7 +288,7 @@ def plot_jz_sweep(ds, stiffness=None):
         )
     ax.set_xticks(x, [f"{v:g}" for v in values])
     ax.set_xlabel(_label(ds[dim]))
-    ax.set_ylabel("J_z (100: reference baseline)")
-    ax.set_title(f"Vibration index vs {title}")
+    ax.set_ylabel(r"$J_z$ (100: reference baseline)")
+    _title(ax, f"Vibration index vs {title}", ds)
     ax.legend(fontsize="small")
     return fig

@@ -330,9 +330,9 @@ def headline_table(outcomes):
         mus = " / ".join(f"{m:g}" for m in speed.index)
         rows.append(
             (
-                f"J_z uncontrolled, mu = {mus}",
-                speed["J_z uncontrolled"],
-                speed["paper uncontrolled"],
+                f"J_z uncontrolled, mu = {mus} [-]",
+                speed["J_z uncontrolled [-]"],
+                speed["paper uncontrolled [-]"],
             )
         )
         rows.append(

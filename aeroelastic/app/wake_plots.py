@@ -64,8 +64,8 @@ def plot_inflow_map(ds):
     mesh = ax.pcolormesh(
         psi, lam.wake_r.values, values.T, shading="gouraud", cmap="RdBu_r", vmin=-limit, vmax=limit
     )
-    fig.colorbar(mesh, ax=ax, label="induced inflow ratio lambda_i (down > 0)")
-    ax.set_title(f"free-wake induced inflow, mu = {ds.attrs['mu']} (front at the top)")
+    fig.colorbar(mesh, ax=ax, label=r"induced inflow ratio $\lambda_i$ (down > 0)")
+    ax.set_title(f"free-wake induced inflow, μ = {ds.attrs['mu']} (front at the top)")
     return fig
 
 
@@ -82,7 +82,7 @@ def plot_hub_vibration_beside_paper(ds):
         values = [paper["percent"][c] for c in components]
         ax.bar(x + width / 2, values, width, hatch="//", alpha=0.6, label=f"paper {paper['table']}")
     ax.set_xticks(x, components)
-    ax.set(ylabel="N_b/rev amplitude, % of Fz0 / Mz0")
-    ax.set_title(f"hub vibration, mu = {ds.attrs['mu']}, {ds.attrs['inflow_model']} inflow")
+    ax.set(ylabel=r"$N_b$/rev amplitude, % of $F_z^0$ / $M_z^0$")
+    ax.set_title(f"hub vibration, μ = {ds.attrs['mu']}, {ds.attrs['inflow_model']} inflow")
     ax.legend()
     return fig
