@@ -6,8 +6,6 @@ values (:class:`UniformInflow`, :class:`DreesInflow`, :class:`FreeWake`); ``Free
 the ``wake`` package on first use, so that ``import aeroelastic`` does not.
 """
 
-__version__ = "0.1.0"
-
 import importlib
 
 from aeroelastic.aero.inflow import DreesInflow, UniformInflow
@@ -18,6 +16,7 @@ from aeroelastic.structure.devices import DEVICES, StiffnessSchedule
 from aeroelastic.structure.modes import PAPER_MODE_COUNTS, ModalBasis, modal_basis, natural_modes
 from aeroelastic.structure.rotor import Rotor, load_rotor, rotor_from_dict
 from aeroelastic.trim.solve import solve
+from aeroelastic.version import __version__
 
 
 def __getattr__(name):
@@ -39,6 +38,7 @@ __all__ = [
     "StiffnessSchedule",
     "TrimError",
     "UniformInflow",
+    "__version__",
     "load_rotor",
     "modal_basis",
     "natural_modes",

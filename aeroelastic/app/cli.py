@@ -502,7 +502,7 @@ def reproduce_command(parser):
 
 def build_parser():
     """The argument parser with every registered subcommand."""
-    from aeroelastic import __version__
+    from aeroelastic.version import __version__
 
     parser = argparse.ArgumentParser(
         prog="rotorvib",

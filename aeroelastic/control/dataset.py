@@ -10,13 +10,13 @@ import json
 
 import numpy as np
 
-from aeroelastic import __version__
 from aeroelastic.control.inputs import ControlInputs
 from aeroelastic.control.law import INDEX_SCALE, quadratic_index
 from aeroelastic.errors import InputError
 from aeroelastic.loads.hub_loads import HUB_COMPONENTS
 from aeroelastic.results.solution import stacked_loads
 from aeroelastic.results.variables import labelled_dataset
+from aeroelastic.version import __version__
 
 #: Azimuths per revolution at which bounds are imposed and K(ψ) is reported (1° apart).
 BOUND_SAMPLES = 360

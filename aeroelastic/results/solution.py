@@ -15,12 +15,12 @@ import json
 import numpy as np
 import xarray as xr
 
-from aeroelastic import __version__
 from aeroelastic.loads.harmonics import amplitude, harmonics
 from aeroelastic.loads.hub_loads import load_scales, nb_vibration_percent
 from aeroelastic.loads.root_loads import named_root_loads
 from aeroelastic.results.variables import FREE_WAKE, labelled_dataset, relabel, variable
 from aeroelastic.structure.devices import DEVICES
+from aeroelastic.version import __version__
 
 
 def _by_component(loads):

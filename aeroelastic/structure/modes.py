@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass
-from importlib.metadata import version
 
 import numpy as np
 import scipy.linalg
@@ -23,6 +22,7 @@ from aeroelastic.structure.assembly import (
     interpolation_matrices,
 )
 from aeroelastic.structure.mesh import DOF_KINDS
+from aeroelastic.version import __version__
 
 #: The paper's modal basis (Sec. IV.B): 4 flap, 4 lag and 2 torsion modes.
 PAPER_MODE_COUNTS = {"flap": 4, "lag": 4, "torsion": 2}
@@ -206,7 +206,7 @@ def _modes_dataset(model, eig, index, r, rotating=True):
             "mass_normalisation": "phi^T M phi = 1 in m0, R units",
             "rotating": int(rotating),
             "rotor_file": json.dumps(rotor.to_dict()),
-            "rotorvib_version": version("rotorvib"),
+            "rotorvib_version": __version__,
         },
     )
     return ds

@@ -28,9 +28,9 @@ from pathlib import Path
 
 import numpy as np
 
-from aeroelastic import __version__
 from aeroelastic.executor import SerialExecutor, run_cases
 from aeroelastic.results.netcdf_io import read_dataset, write_dataset
+from aeroelastic.version import __version__
 
 log = logging.getLogger(__name__)
 
