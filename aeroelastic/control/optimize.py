@@ -159,6 +159,12 @@ def optimize_stiffness(
     w_u = input_weights(input_weight, layout.size)
     rotor = rotor if isinstance(rotor, Rotor) else load_rotor(rotor)
     settings = SolverSettings() if settings is None else settings
+    try:
+        settings.for_rotor(rotor.main_rotor.n_blades).require_resolved(
+            layout.all_harmonics, "inputs"
+        )
+    except ValueError as exc:  # before any solve
+        raise InputError(str(exc)) from None
     psi_bound = 2.0 * np.pi * np.arange(BOUND_SAMPLES) / BOUND_SAMPLES
     delta = layout.delta_matrix(psi_bound).reshape(-1, layout.size)
 

@@ -26,17 +26,15 @@ def build_problem(rotor, flight, inflow="drees", stiffness=None, settings=None):
     """
     rotor = rotor if isinstance(rotor, Rotor) else load_rotor(rotor)
     inflow = inflow_model(inflow, rotor)
-    settings = SolverSettings() if settings is None else settings
+    settings = (SolverSettings() if settings is None else settings).for_rotor(
+        rotor.main_rotor.n_blades
+    )
     if not isinstance(flight, FlightCondition):
         raise TypeError(f"flight must be a FlightCondition, got {type(flight).__name__}")
     schedule = StiffnessSchedule.baseline() if stiffness is None else stiffness
+    settings.require_resolved(schedule.harmonics, "stiffness")
     basis = modal_basis(rotor, n_elements=settings.n_elements, counts=dict(settings.modes))
     blade = BladeModel(basis)
-    if settings.n_psi % rotor.main_rotor.n_blades:
-        raise ValueError(
-            f"settings.n_psi = {settings.n_psi}: must be a multiple of the blade count "
-            f"{rotor.main_rotor.n_blades}"
-        )
     problem = CoupledTrim(
         blade,
         vehicle_from_rotor(rotor, flight.weight_lb),
