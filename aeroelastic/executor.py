@@ -10,12 +10,17 @@ collects its futures). dask is not a dependency: a Client is only ever received,
 Local pools use the ``spawn`` start method: a forked child of a process that has initialised
 Taichi is not safe, and spawned workers initialise Taichi lazily on their first kernel call.
 ``function`` and the cases must therefore be picklable (module-level functions, plain data).
+A local worker watches its parent and exits when the parent is gone (killed by SIGKILL or
+the out-of-memory killer, which leaves a pool no chance to shut down), so that no orphan goes
+on computing and writing cases (:func:`_watch_parent`).
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import threading
+import time
 from concurrent.futures import Executor, Future, ProcessPoolExecutor
 
 from tqdm.auto import tqdm
@@ -49,7 +54,32 @@ def local_pool(max_workers=None):
     # for two workers) made two concurrent free-wake solves 4-8 % faster but a 2-worker
     # optimal control 43 % slower (282 s against 197 s), whose single solves between the
     # transfer-matrix columns then ran on one thread.
-    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPoolExecutor(
+        workers,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=_watch_parent,
+        initargs=(os.getpid(),),
+    )
+
+
+#: Seconds between a worker's checks that its parent is alive.
+PARENT_POLL_SECONDS = 0.5
+
+
+def _watch_parent(parent_pid):
+    """Worker initialiser: a daemon thread that ends the worker once its parent has died.
+
+    A process whose parent dies is re-parented (to init or a subreaper), so its parent id
+    changes; polling ``os.getppid`` needs no platform-specific call. ``os._exit`` skips the
+    clean-up of a pool whose parent can no longer receive anything.
+    """
+
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(PARENT_POLL_SECONDS)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="parent-watch", daemon=True).start()
 
 
 class SerialExecutor(Executor):
