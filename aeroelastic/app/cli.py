@@ -169,12 +169,10 @@ def solve_command(parser):
 def _read_stiffness(path):
     """The schedule of ``--stiffness``: a schedule TOML file, or an optimal-control netCDF file."""
     from aeroelastic.control.dataset import optimal_schedule
-    from aeroelastic.results.netcdf_io import read_dataset
+    from aeroelastic.results.netcdf_io import is_netcdf4, read_dataset
     from aeroelastic.structure.schedule_file import read_schedule
 
-    with open(path, "rb") as f:
-        netcdf = f.read(8) == b"\x89HDF\r\n\x1a\n"  # netCDF-4 is HDF5
-    if not netcdf:
+    if not is_netcdf4(path):
         return read_schedule(path)
     try:
         return optimal_schedule(read_dataset(path))

@@ -14,6 +14,7 @@ import tempfile
 from contextlib import contextmanager
 from pathlib import Path
 
+import h5py
 import numpy as np
 import xarray as xr
 
@@ -108,7 +109,31 @@ def save_figure(figure, path, **savefig):
     return path
 
 
+#: The first bytes of every HDF5 (hence netCDF-4) file.
+HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def is_netcdf4(path):
+    """Whether ``path`` is a file that starts as an HDF5 / netCDF-4 file does."""
+    with open(path, "rb") as f:
+        return f.read(len(HDF5_SIGNATURE)) == HDF5_SIGNATURE
+
+
 def read_dataset(path):
-    """Read a dataset written by :func:`write_dataset` fully into memory (file closed)."""
+    """Read a dataset written by :func:`write_dataset` fully into memory (file closed).
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not a readable netCDF-4 file: checked with h5py before h5netcdf opens
+        it (h5netcdf leaves a half-built file object behind when the open fails).
+    """
+    if not is_netcdf4(path):
+        raise ValueError(f"{path}: not a netCDF-4 (HDF5) file")
+    try:
+        with h5py.File(path, "r"):
+            pass
+    except OSError as exc:
+        raise ValueError(f"{path}: not a readable netCDF-4 file ({exc})") from None
     with xr.open_dataset(path, engine="h5netcdf") as ds:
         return ds.load()

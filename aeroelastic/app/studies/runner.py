@@ -7,7 +7,11 @@ name, its arguments in a canonical JSON form, and the package version), so that
 - a finished case is written to ``results_dir/<study>/<name>-<key>.nc`` as soon as it completes
   (atomically, by the worker that computed it), and a restarted study loads it instead of
   recomputing it;
-- a case whose inputs changed has a new key, hence a new file: a stale file is never served.
+- a case whose inputs changed has a new key, hence a new file: a stale file is never served;
+- a case file also stores a checksum of its values (:func:`content_checksum`): a file that
+  cannot be read, holds another key, or whose values no longer match their checksum (flipped
+  bytes, an edited value) is logged with its path and computed again, so a damaged cache
+  heals instead of failing its study on every rerun.
 
 The cases run through :func:`aeroelastic.executor.run_cases` (a local spawn process pool by
 default, or a ``dask.distributed.Client``). With a results directory the workers must see it
@@ -133,11 +137,29 @@ def _compute_and_store(task):
     case = task.case
     extra = {"executor": task.inner_executor} if case.takes_executor else {}
     ds = case.function(**case.kwargs, **extra)
-    ds.attrs.update(case_name=case.name, case_key=case.key)
+    ds.attrs.update(case_name=case.name, case_key=case.key, case_checksum=content_checksum(ds))
     if task.path is None:
         return ds
     write_dataset(ds, task.path)
     return None
+
+
+def content_checksum(ds):
+    """SHA-256 (hex) of a dataset's values: every variable and coordinate, by name and dims.
+
+    Numbers are hashed as little-endian float64 (exact for the integers a dataset holds) and
+    labels as text, so that the checksum survives the netCDF round trip's change of integer
+    and string types; attributes are not part of it.
+    """
+    digest = hashlib.sha256()
+    for name in sorted(map(str, ds.variables)):
+        values = np.asarray(ds[name].values)
+        digest.update(f"{name}{ds[name].dims}{values.shape}".encode())
+        if values.dtype.kind in "biuf":
+            digest.update(np.ascontiguousarray(values, dtype="<f8").tobytes())
+        else:
+            digest.update("\x1f".join(map(str, values.ravel())).encode())
+    return digest.hexdigest()
 
 
 def case_path(results_dir, study, case):
@@ -151,13 +173,17 @@ def _load_finished(path, key):
         return None
     try:
         ds = read_dataset(path)
-    except (OSError, ValueError) as exc:  # unreadable: recompute rather than fail the study
-        log.warning("recomputing %s: cannot read it (%s)", path, exc)
+        stored, actual = ds.attrs.get("case_checksum"), content_checksum(ds)
+    except Exception as exc:  # any damage (HDF5, metadata, decoding): recompute, never fail
+        log.warning("recomputing %s: cannot read it (%s: %s)", path, type(exc).__name__, exc)
         return None
     if ds.attrs.get("case_key") != key:
         log.warning(
             "recomputing %s: its case key %r is not %r", path, ds.attrs.get("case_key"), key
         )
+        return None
+    if stored != actual:
+        log.warning("recomputing %s: its values do not match their checksum", path)
         return None
     return ds
 
