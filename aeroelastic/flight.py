@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import asdict, dataclass, replace
 
 
 def _require(name, value, lo, hi, *, integer=False, lo_open=False):
     """Raise ValueError naming ``name`` unless lo ≤ value ≤ hi (lo < value if lo_open)."""
-    kind = int if integer else (int, float)
+    kind = numbers.Integral if integer else numbers.Real  # NumPy scalars included
     ok = isinstance(value, kind) and not isinstance(value, bool)
     if ok and not integer:
         ok = math.isfinite(value)
@@ -37,8 +38,10 @@ class FlightCondition:
 
     def __post_init__(self):
         _require("mu", self.mu, 0.0, 0.5)
+        object.__setattr__(self, "mu", float(self.mu))  # a NumPy scalar becomes a float
         if self.weight_lb is not None:
             _require("weight_lb", self.weight_lb, 0.0, 1.0e6, lo_open=True)
+            object.__setattr__(self, "weight_lb", float(self.weight_lb))
 
 
 #: Default azimuth samples per blade of the outputs: 18 (72, every 5°, for four blades; 54 for

@@ -5,6 +5,8 @@ relaxation that diverges or stops short of its tolerance raises :class:`WakeConv
 with its residual history, so that a caller can decide what to do instead of using bad numbers.
 """
 
+import numbers
+
 
 class WakeInputError(ValueError):
     """An input of the wake engine is invalid (wrong shape, type or outside its allowed range)."""
@@ -18,12 +20,14 @@ def check_range(field, value, low=None, high=None, *, low_open=False, high_open=
     field : str
         Name of the input, quoted in the message.
     value : float
-        Value to check; NaN always fails.
+        Value to check: a real number (a bool or a string is refused); NaN always fails.
     low, high : float or None
         Bounds; ``None`` leaves that side open.
     low_open, high_open : bool
         Exclude the bound itself.
     """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise WakeInputError(f"{field} = {value!r} must be a number")
     ok = value == value  # NaN fails every comparison
     if ok and low is not None:
         ok = value > low if low_open else value >= low

@@ -4,6 +4,7 @@ Every value is nondimensional: lengths in R, time in 1/Ω (so azimuth and wake a
 times, in rad), velocity in ΩR, circulation in ΩR², kinematic viscosity in ΩR².
 """
 
+import numbers
 from dataclasses import asdict, dataclass
 
 from wake.core import check_core
@@ -21,7 +22,8 @@ class WakeSettings:
     ----------
     dpsi_deg : float
         Azimuth and wake-age step Δψ = Δζ, degrees; 360/Δψ must be a whole multiple of the
-        number of blades. Allowed (0, 30]. Default 5.
+        number of blades. Allowed [0.5, 30] (a finer step is 720 and more markers per turn of
+        each vortex: beyond any use, and quadratic in memory). Default 5.
     n_free_turns : int
         Free (relaxed) tip-vortex turns behind each blade. Allowed [1, 20]. Default 4.
     far_wake : {"none", "extend"}
@@ -130,7 +132,7 @@ class WakeSettings:
     progress: bool | None = None
 
     def __post_init__(self):
-        check_range("dpsi_deg", self.dpsi_deg, 0.0, 30.0, low_open=True)
+        check_range("dpsi_deg", self.dpsi_deg, 0.5, 30.0)
         n_psi = 360.0 / self.dpsi_deg
         if abs(n_psi - round(n_psi)) > 1e-9:
             raise WakeInputError(f"dpsi_deg = {self.dpsi_deg!r} must divide 360 degrees")
@@ -141,7 +143,7 @@ class WakeSettings:
             ("max_iterations", 1, 1000),
         ):
             value = getattr(self, name)
-            if not isinstance(value, int) or isinstance(value, bool):
+            if not isinstance(value, numbers.Integral) or isinstance(value, bool):
                 raise WakeInputError(f"{name} = {value!r} must be an integer in [{low}, {high}]")
             check_range(name, value, low, high)
         for name, allowed in (
