@@ -172,8 +172,8 @@ def _read_stiffness(path):
     from aeroelastic.results.netcdf_io import is_netcdf4, read_dataset
     from aeroelastic.structure.schedule_file import read_schedule
 
-    if not is_netcdf4(path):
-        return read_schedule(path)
+    if not (Path(path).is_file() and is_netcdf4(path)):
+        return read_schedule(path)  # a schedule file, or the one-line error of a bad path
     try:
         return optimal_schedule(read_dataset(path))
     except InputError as exc:

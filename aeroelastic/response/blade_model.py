@@ -21,7 +21,7 @@ coordinates q, the response satisfies (the paper's Eq. 7, time in 1/Ω)
 Neglected (second order for this blade, named here so that nothing is silently missing): the
 tension change by the radial Coriolis force 2m v̇, rotary inertia of bending, the radial
 aerodynamic load in the generalised forces (it is kept in the force summation), precone (the FE
-model has none; a rotor with precone is rejected), chordwise offsets of the mass, tension and
+model has none; the rotor file refuses a precone), chordwise offsets of the mass, tension and
 aerodynamic centres from the elastic axis (coincident in Table 1).
 """
 
@@ -112,12 +112,7 @@ class BladeModel:
     """
 
     def __init__(self, basis, span_points_per_element=SPAN_POINTS_PER_ELEMENT):
-        rotor = basis.rotor
-        if rotor.main_rotor.precone_deg != 0.0:
-            raise NotImplementedError(
-                f"main_rotor.precone_deg = {rotor.main_rotor.precone_deg}: the blade structural "
-                "model has no precone terms; only 0 is supported"
-            )
+        rotor = basis.rotor  # precone_deg is 0: the rotor file refuses any other
         self.basis = basis
         self.rotor = rotor
         self.span = SpanQuadrature.on_segments(basis.mesh.nodes, span_points_per_element)

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
+import reprlib
 import types
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from aeroelastic.errors import RotorConfigError
+from aeroelastic.structure.toml_file import read_toml
 
 DATA_DIR = Path(__file__).parents[1] / "data"
 
@@ -38,9 +39,12 @@ LOCK_NUMBER_RTOL = 0.01
 SOLIDITY_RTOL = 0.025
 
 
-def _key(unit, long_name, lo=None, hi=None, *, lo_open=False, hi_open=False, kind=float, **kw):
-    """Declare one rotor-file key: its unit, meaning, allowed range and Python type."""
+def _key(
+    unit, long_name, lo=None, hi=None, *, lo_open=False, hi_open=False, kind=float, why=None, **kw
+):
+    """Declare one rotor-file key: its unit, meaning, allowed range (and why), Python type."""
     meta = {
+        "why": why,
         "unit": unit,
         "long_name": long_name,
         "lo": lo,
@@ -57,12 +61,18 @@ class MainRotor:
     """Main-rotor properties (Table 1 'main rotor', plus the hub geometry Table 1 lacks)."""
 
     n_blades: int = _key("1", "number of blades", 2, 12, kind=int)
-    radius_ft: float = _key("ft", "rotor radius R", 0.0, None, lo_open=True)
-    omega_rad_s: float = _key("rad/s", "rotor speed Omega", 0.0, None, lo_open=True)
+    radius_ft: float = _key(
+        "ft", "rotor radius R", 0.0, 200.0, lo_open=True, why="over 3 x the largest built, 57 ft"
+    )
+    omega_rad_s: float = _key(
+        "rad/s", "rotor speed Omega", 0.0, 2000.0, lo_open=True, why="model rotors turn below 300"
+    )
     hub_offset_nd: float = _key(
         "R", "hub (root) offset e of the elastic blade", 0.0, 0.5, hi_open=True
     )
-    precone_deg: float = _key("deg", "precone angle", -10.0, 10.0)
+    precone_deg: float = _key(
+        "deg", "precone angle", 0.0, 0.0, why="precone is not modelled: the FE blade has none"
+    )
     shaft_tilt_deg: float = _key("deg", "built-in forward shaft tilt", -20.0, 20.0)
     ct_over_sigma: float = _key(
         "1", "design thrust coefficient over solidity", 0.0, 0.3, lo_open=True
@@ -71,8 +81,9 @@ class MainRotor:
         "1",
         "stated Lock number (checked against rho a c R^4 / I_b)",
         0.0,
-        None,
+        50.0,
         lo_open=True,
+        why="rotors have 3 to 12",
         default=None,
     )
     solidity: float | None = _key(
@@ -91,16 +102,31 @@ class Blade:
 
     chord_nd: float = _key("R", "blade chord c/R", 0.0, 0.5, lo_open=True)
     mass_per_length_slug_ft: float = _key(
-        "slug/ft", "blade mass per length m0", 0.0, None, lo_open=True
+        "slug/ft", "blade mass per length m0", 0.0, 100.0, lo_open=True, why="50 x a heavy blade's"
     )
     flap_stiffness_nd: float = _key(
-        "m0 Omega^2 R^4", "flap bending stiffness EI_beta", 0.0, None, lo_open=True
+        "m0 Omega^2 R^4",
+        "flap bending stiffness EI_beta",
+        0.0,
+        100.0,
+        lo_open=True,
+        why="1e4 x the BO-105's: a rigid blade long before",
     )
     lag_stiffness_nd: float = _key(
-        "m0 Omega^2 R^4", "lag bending stiffness EI_zeta", 0.0, None, lo_open=True
+        "m0 Omega^2 R^4",
+        "lag bending stiffness EI_zeta",
+        0.0,
+        100.0,
+        lo_open=True,
+        why="1e4 x the BO-105's: a rigid blade long before",
     )
     torsion_stiffness_nd: float = _key(
-        "m0 Omega^2 R^4", "torsional stiffness GJ", 0.0, None, lo_open=True
+        "m0 Omega^2 R^4",
+        "torsional stiffness GJ",
+        0.0,
+        100.0,
+        lo_open=True,
+        why="1e4 x the BO-105's: a rigid blade long before",
     )
     polar_radius_of_gyration_nd: float = _key(
         "R", "polar mass radius of gyration k_m", 0.0, 0.2, lo_open=True
@@ -163,7 +189,9 @@ class Environment:
     """Atmosphere."""
 
     air_density_slug_ft3: float = _key("slug/ft^3", "air density rho", 0.0, 0.01, lo_open=True)
-    gravity_ft_s2: float = _key("ft/s^2", "gravitational acceleration", 0.0, None, lo_open=True)
+    gravity_ft_s2: float = _key(
+        "ft/s^2", "gravitational acceleration", 0.0, 1000.0, lo_open=True, why="30 g"
+    )
 
 
 @dataclass(frozen=True)
@@ -171,14 +199,22 @@ class TailRotor:
     """Tail rotor; positions from the centre of gravity, hub-frame axes (x aft, z up)."""
 
     n_blades: int = _key("1", "number of tail-rotor blades", 2, 12, kind=int)
-    radius_ft: float = _key("ft", "tail-rotor radius", 0.0, None, lo_open=True)
+    radius_ft: float = _key(
+        "ft", "tail-rotor radius", 0.0, 50.0, lo_open=True, why="over 3 x the largest built"
+    )
     solidity: float = _key("1", "tail-rotor solidity", 0.0, 1.0, lo_open=True)
     omega_ratio: float = _key("1", "tail-rotor speed / main-rotor speed", 0.0, 20.0, lo_open=True)
     lift_curve_slope_per_rad: float = _key(
         "1/rad", "tail-rotor lift curve slope", 0.0, 10.0, lo_open=True
     )
     drag_coefficient_cd0: float = _key("1", "tail-rotor profile drag coefficient", 0.0, 0.1)
-    x_nd: float = _key("R", "tail-rotor hub position aft of the c.g.", -5.0, 5.0)
+    x_nd: float = _key(
+        "R",
+        "tail-rotor hub position aft of the c.g.",
+        0.1,
+        5.0,
+        why="the arm of the anti-torque thrust: aft of the c.g., not at it",
+    )
     z_nd: float = _key("R", "tail-rotor hub height above the c.g.", -5.0, 5.0)
 
 
@@ -199,7 +235,9 @@ class HorizontalTail:
 class Fuselage:
     """Rigid fuselage: weight, c.g., hub position and aerodynamic drag and moments."""
 
-    weight_lb: float = _key("lb", "gross weight W", 0.0, None, lo_open=True)
+    weight_lb: float = _key(
+        "lb", "gross weight W", 0.0, 1.0e6, lo_open=True, why="over 3 x the heaviest helicopter"
+    )
     cg_x_nd: float = _key("R", "c.g. position aft of the shaft axis", -1.0, 1.0)
     cg_y_nd: float = _key("R", "c.g. position to starboard of the shaft axis", -1.0, 1.0)
     hub_height_nd: float = _key("R", "hub height h above the c.g.", 0.0, 2.0)
@@ -486,11 +524,14 @@ def _check_value(section, key, value, meta):
     kind = meta["kind"]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise RotorConfigError(
-            f"{where} = {value!r}: expected a number ({kind.__name__}, unit {meta['unit']})"
+            f"{where} = {_short(value)}: expected a number ({kind.__name__}, unit {meta['unit']})"
         )
     if kind is int and not isinstance(value, int):
-        raise RotorConfigError(f"{where} = {value!r}: expected an integer")
-    value = kind(value)
+        raise RotorConfigError(f"{where} = {_short(value)}: expected an integer")
+    try:
+        value = kind(value)
+    except OverflowError:  # an integer too large for a float
+        raise RotorConfigError(f"{where} = {_short(value)}: too large a number") from None
     if not math.isfinite(value):
         raise RotorConfigError(f"{where} = {value!r}: expected a finite number")
     lo, hi = meta["lo"], meta["hi"]
@@ -501,17 +542,28 @@ def _check_value(section, key, value, meta):
         right = ")" if meta["hi_open"] or hi is None else "]"
         lo_s = "-inf" if lo is None else f"{lo:g}"
         hi_s = "inf" if hi is None else f"{hi:g}"
+        why = f" ({meta['why']})" if meta["why"] else ""
         raise RotorConfigError(
             f"{where} = {value!r} {meta['unit']}: "
-            f"outside the allowed range {left}{lo_s}, {hi_s}{right}"
+            f"outside the allowed range {left}{lo_s}, {hi_s}{right}{why}"
         )
     return value
+
+
+#: Characters of a value quoted in an error message: a huge array must not make a huge line.
+SHORT_REPR = 60
+
+
+def _short(value):
+    """``repr(value)``, cut to :data:`SHORT_REPR` characters."""
+    text = reprlib.repr(value) if isinstance(value, (list, dict, tuple)) else repr(value)
+    return text if len(text) <= SHORT_REPR else text[: SHORT_REPR - 3] + "..."
 
 
 def _build_section(section, cls, values):
     """Validate one table against its dataclass: unknown, missing, mistyped, out of range."""
     if not isinstance(values, dict):
-        raise RotorConfigError(f"[{section}] must be a table, got {values!r}")
+        raise RotorConfigError(f"[{section}] must be a table, got {_short(values)}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(values) - set(fields))
     if unknown:
@@ -643,14 +695,37 @@ def load_rotor(name_or_path="bo105"):
     packaged = DATA_DIR / f"{name_or_path}.toml"
     if path.suffix != ".toml" and packaged.is_file():
         path = packaged
-    if not path.is_file():
+    if not path.exists():
         names = sorted(p.stem for p in DATA_DIR.glob("*.toml"))
         raise RotorConfigError(
             f"rotor {str(name_or_path)!r}: no such file, and not a packaged rotor "
             f"(packaged: {names})"
         )
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise RotorConfigError(f"{path}: invalid TOML: {exc}") from exc
-    return rotor_from_dict(data, source=str(path))
+    return rotor_from_dict(read_toml(path, RotorConfigError, "rotor file"), source=str(path))
+
+
+def _allowed(meta):
+    """A key's allowed values as the docs write them: "(0, 200]", "integer [2, 12]"."""
+    lo, hi = meta["lo"], meta["hi"]
+    left = "(" if meta["lo_open"] or lo is None else "["
+    right = ")" if meta["hi_open"] or hi is None else "]"
+    span = (
+        f"{left}{'-inf' if lo is None else f'{lo:g}'}, {'inf' if hi is None else f'{hi:g}'}{right}"
+    )
+    return ("integer " if meta["kind"] is int else "") + span
+
+
+def key_tables_markdown():
+    """The "Keys" section of ``docs/rotor_file.md``: every table's keys from their declaration
+    (unit, meaning, allowed range and the reason for its bound); a test checks the page."""
+    lines = ["## Keys", ""]
+    for section, cls in SECTIONS.items():
+        lines += [f"### [{section}]", "", cls.__doc__.strip().splitlines()[0], ""]
+        lines += ["| key | unit | meaning | allowed | why that bound |", "|---|---|---|---|---|"]
+        for f in dataclasses.fields(cls):
+            m = f.metadata
+            name = f"`{f.name}`" + (" (optional)" if f.default is None else "")
+            why = m["why"] or ""
+            lines.append(f"| {name} | {m['unit']} | {m['long_name']} | {_allowed(m)} | {why} |")
+        lines.append("")
+    return "\n".join(lines)

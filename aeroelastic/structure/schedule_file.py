@@ -14,11 +14,10 @@ of ΔKⁿ sin(nψ + φₙ), or the cos/sin parts in % of K̄::
 from __future__ import annotations
 
 import math
-import tomllib
-from pathlib import Path
 
 from aeroelastic.errors import ScheduleFileError
 from aeroelastic.structure.devices import DEVICES, StiffnessSchedule
+from aeroelastic.structure.toml_file import read_toml
 
 _FORMS = ({"amplitude_pct", "phase_deg"}, {"cos_pct", "sin_pct"})
 
@@ -63,15 +62,7 @@ def schedule_from_dict(data, source="<dict>"):
 
 def read_schedule(path):
     """Read a schedule file (format in this module's docstring)."""
-    path = Path(path)
-    try:
-        with path.open("rb") as f:
-            data = tomllib.load(f)
-    except FileNotFoundError:
-        raise ScheduleFileError(f"{path}: no such schedule file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScheduleFileError(f"{path}: not valid TOML ({exc})") from None
-    return schedule_from_dict(data, source=str(path))
+    return schedule_from_dict(read_toml(path, ScheduleFileError, "schedule file"), source=str(path))
 
 
 def schedule_to_toml(schedule):
