@@ -13,6 +13,7 @@ Variants (a softer flexure, a stiffer device) are made with :meth:`Rotor.with_ch
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
 import reprlib
 import types
@@ -26,9 +27,10 @@ from aeroelastic.structure.toml_file import read_toml
 
 DATA_DIR = Path(__file__).parents[1] / "data"
 
-#: Optional top-level tables owned by other modules (wake model, solver settings); the loader
-#: passes them through unvalidated as plain dicts in :attr:`Rotor.extra_sections`.
-PASS_THROUGH_SECTIONS = ("wake", "solver")
+#: Optional top-level tables owned by other modules, by the function ("module:name", loaded on
+#: first use) that validates each at load, raising RotorConfigError; the loader keeps them as
+#: plain dicts in :attr:`Rotor.extra_sections`. The free wake's settings: the one table.
+PASS_THROUGH_SECTIONS = {"wake": "aeroelastic.aero.free_wake:wake_settings_from_rotor"}
 
 #: Relative tolerance of the stated Lock number against ρ a c R⁴ / I_b: Table 1's Lock number
 #: 6.34 agrees with its own m0, c, a, R and sea-level density to 0.25 %.
@@ -670,6 +672,9 @@ def rotor_from_dict(data, source="<dict>"):
             extra[section] = types.MappingProxyType(dict(data[section]))
     rotor = Rotor(**strings, **sections, extra_sections=types.MappingProxyType(extra))
     _check_cross_fields(rotor)
+    for section in extra:  # the owner's validation, for every run (not only the one using it)
+        module, name = PASS_THROUGH_SECTIONS[section].split(":")
+        getattr(importlib.import_module(module), name)(rotor)
     return rotor
 
 

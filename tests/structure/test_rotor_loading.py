@@ -133,19 +133,29 @@ def test_variants_are_validated_copies():
     assert all(v == 0.0 for v in uniform.device_stiffness_nd.values())
 
 
-def test_optional_sections_pass_through(tmp_path):
+def test_the_wake_table_passes_through_validated_and_other_tables_are_refused(tmp_path):
     text = (DATA_DIR / "bo105.toml").read_text().split("\n[wake]")[0]  # bo105 has its own
-    text += '\n[wake]\nmodel = "free"\nn_turns = 4\n\n[solver]\ntolerance = 1e-6\n'
     path = tmp_path / "with_wake.toml"
-    path.write_text(text)
+    path.write_text(text + "\n[wake]\ndpsi_deg = 10.0\nn_free_turns = 3\n")
     rotor = load_rotor(path)
-    assert rotor.extra_sections["wake"] == {"model": "free", "n_turns": 4}
-    assert rotor.extra_sections["solver"]["tolerance"] == 1e-6
-    assert rotor.to_dict()["wake"]["model"] == "free"
+    assert rotor.extra_sections["wake"] == {"dpsi_deg": 10.0, "n_free_turns": 3}
+    assert rotor.to_dict()["wake"]["n_free_turns"] == 3
     assert (
-        rotor.with_changes(flexure={"flap_stiffness_ratio": 0.8}).extra_sections["wake"]["n_turns"]
-        == 4
+        rotor.with_changes(flexure={"flap_stiffness_ratio": 0.8}).extra_sections["wake"][
+            "n_free_turns"
+        ]
+        == 3
     )
+    # validated at load, for every run: a Drees run of a rotor with a bad [wake] fails too
+    path.write_text(text + "\n[wake]\nn_turns = 4\n")
+    with pytest.raises(aeroelastic.RotorConfigError, match=r"\[wake\].*n_turns"):
+        load_rotor(path)
+    path.write_text(text + "\n[wake]\ndpsi_deg = 7.0\n")
+    with pytest.raises(aeroelastic.RotorConfigError, match=r"\[wake\].*dpsi_deg"):
+        load_rotor(path)
+    path.write_text(text + "\n[solver]\ntolerance = 1e-6\n")  # read by nothing: refused
+    with pytest.raises(aeroelastic.RotorConfigError, match="unknown top-level key"):
+        load_rotor(path)
 
 
 def test_every_key_is_documented():
