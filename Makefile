@@ -25,7 +25,7 @@ DEMO_NOTE = $(if $(filter drees,$(INFLOW)),Drees stand-in for the paper's free w
 demo: $(STAMP)
 	@echo "== mu = 0.3 baseline ($(DEMO_NOTE))"
 	@mkdir -p build/demo
-	$(BIN)/rotorvib solve --mu 0.3 --inflow $(INFLOW) --out build/demo/baseline.nc
+	$(BIN)/rotorvib solve --mu 0.3 --inflow $(INFLOW) --out build/demo/baseline.nc --overwrite
 	@echo "== beside the paper's Table 2a (free wake)"
 	@$(BIN)/python -c "from aeroelastic.app import paper_comparison; from aeroelastic.results import netcdf_io; \
 	print(paper_comparison.table2a_hub_vibration(netcdf_io.read_dataset('build/demo/baseline.nc')).round(2))"

@@ -39,7 +39,10 @@ _VATISTAS_GENERAL = 4  # kernel variant for n != 2
 
 def _as_batch(name, array, trailing):
     """Return ``array`` as float64 C-contiguous with shape (T, K, *trailing) and a squeeze flag."""
-    a = np.ascontiguousarray(array, dtype=np.float64)
+    try:
+        a = np.ascontiguousarray(array, dtype=np.float64)
+    except (TypeError, ValueError):  # strings, ragged lists
+        raise WakeInputError(f"{name} = {array!r:.60}: expected an array of numbers") from None
     if a.ndim == 1 + len(trailing) and a.shape[1:] == tuple(trailing):
         return a[None], True
     if a.ndim != 2 + len(trailing) or a.shape[2:] != tuple(trailing):
@@ -63,10 +66,10 @@ def _check_inputs(points, seg_start, seg_end, gamma, core_radius):
     try:
         g = np.broadcast_to(np.asarray(gamma, dtype=np.float64), shape)
         rc = np.broadcast_to(np.asarray(core_radius, dtype=np.float64), shape)
-    except ValueError:
+    except (TypeError, ValueError):
         raise WakeInputError(
-            f"gamma {np.shape(gamma)} and core_radius {np.shape(core_radius)} must broadcast to "
-            f"the segments' shape {shape}"
+            f"gamma {gamma!r:.40} and core_radius {core_radius!r:.40} must be numbers that "
+            f"broadcast to the segments' shape {shape}"
         ) from None
     for name, arr in (("points", pts), ("seg_start", a), ("seg_end", b), ("gamma", g)):
         if not np.all(np.isfinite(arr)):

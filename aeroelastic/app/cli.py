@@ -10,6 +10,7 @@ one line on stderr and exits with status 2, without a traceback.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -48,6 +49,63 @@ def _positive_int(text):
     return value
 
 
+#: Most blade finite elements: the solver's own cap (SolverSettings.n_elements); 60 elements
+#: (660 DOF) are far past Table 1's convergence (19 elements move no frequency by 1.2 %), and
+#: thousands take minutes of eigen-solution.
+MAX_ELEMENTS = 60
+
+
+def _element_count(text):
+    value = _positive_int(text)
+    if value > MAX_ELEMENTS:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: at most {MAX_ELEMENTS} elements (19 already converge Table 1 to 1.2 %)"
+        )
+    return value
+
+
+def _distinct_names(option, text):
+    """Comma-separated names, each once: ``--devices flap,flap`` is a mistake, not a choice."""
+    names = [n.strip() for n in text.split(",")]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated or "" in names:
+        raise InputError(f"{option} {text}: each name once, none empty (repeated: {repeated})")
+    return names
+
+
+def _add_output_arguments(parser, what):
+    parser.add_argument("--out", help=f"write the {what} to this netCDF file")
+    parser.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
+
+
+def _check_output_file(parser, option, path, overwrite):
+    """Before any computing: ``path`` can be written as a file (its directory exists and is
+    writable, it is not a directory) and, unless ``overwrite``, is not an existing file."""
+    if not path:
+        return
+    target = Path(path)
+    if target.is_dir():
+        parser.error(f"{option} {path}: a directory; give a file name")
+    if not target.resolve().parent.is_dir():
+        parser.error(f"{option} {path}: the directory does not exist")
+    if not os.access(target.resolve().parent, os.W_OK):
+        parser.error(f"{option} {path}: the directory is not writable")
+    if target.exists() and not overwrite:
+        parser.error(f"{option} {path}: the file exists; give --overwrite to replace it")
+
+
+def _check_output_dir(parser, option, path):
+    """Before any computing: ``path`` is, or can be made, a writable directory."""
+    target = Path(path).resolve()
+    if target.exists() and not target.is_dir():
+        parser.error(f"{option} {path}: a file; give a directory")
+    existing = next(p for p in (target, *target.parents) if p.exists())
+    if not existing.is_dir():
+        parser.error(f"{option} {path}: {existing} is a file, not a directory")
+    if not os.access(existing, os.W_OK):
+        parser.error(f"{option} {path}: {existing} is not writable")
+
+
 def _add_rotor_argument(parser):
     parser.add_argument(
         "--rotor", default="bo105", help="packaged rotor name or path to a rotor TOML file"
@@ -57,16 +115,17 @@ def _add_rotor_argument(parser):
 @command("modes", help="rotating natural frequencies and mode shapes of the blade")
 def modes_command(parser):
     _add_rotor_argument(parser)
-    parser.add_argument("--elements", type=_positive_int, default=5, help="number of elements")
-    parser.add_argument("--out", help="write the modes dataset to this netCDF file")
+    parser.add_argument(
+        "--elements", type=_element_count, default=5, help="number of elements (at most 60)"
+    )
+    _add_output_arguments(parser, "modes dataset")
 
     def run(args):
         from aeroelastic.results.netcdf_io import write_dataset
         from aeroelastic.structure.modes import natural_modes
         from aeroelastic.structure.rotor import load_rotor
 
-        if args.out and not Path(args.out).resolve().parent.is_dir():
-            parser.error(f"--out {args.out}: the directory does not exist")
+        _check_output_file(parser, "--out", args.out, args.overwrite)
         rotor = load_rotor(args.rotor)
         try:
             ds = natural_modes(rotor, n_elements=args.elements)
@@ -101,14 +160,37 @@ def _modes_table(ds, rotor):
     return "\n".join(lines)
 
 
+#: Most modes of one kind: more than the default 5-element mesh has of any kind.
+MAX_MODES_PER_KIND = 20
+
+
 def _modes_counts(text):
-    """Parse "flap=4,lag=4,torsion=2" into a dict of mode counts."""
+    """Parse "flap=4,lag=4,torsion=2" into mode counts; a kind not listed keeps the paper's
+    count (4 flap, 4 lag, 2 torsion)."""
+    from aeroelastic.structure.modes import PAPER_MODE_COUNTS
+
     try:
-        counts = {k.strip(): int(v) for k, v in (item.split("=") for item in text.split(","))}
+        pairs = [(k.strip(), int(v)) for k, v in (item.split("=") for item in text.split(","))]
     except ValueError:
         raise argparse.ArgumentTypeError(
             f"{text!r}: expected kind=count pairs, e.g. flap=4,lag=4,torsion=2"
         ) from None
+    kinds = [k for k, _ in pairs]
+    unknown = sorted(set(kinds) - set(PAPER_MODE_COUNTS))
+    if unknown:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: unknown kind(s) {unknown}; allowed {sorted(PAPER_MODE_COUNTS)}"
+        )
+    if len(set(kinds)) != len(kinds):
+        raise argparse.ArgumentTypeError(f"{text!r}: each kind once")
+    bad = [f"{k}={n}" for k, n in pairs if not 0 <= n <= MAX_MODES_PER_KIND]
+    if bad:
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: {', '.join(bad)}: counts must be in [0, {MAX_MODES_PER_KIND}]"
+        )
+    counts = {**PAPER_MODE_COUNTS, **dict(pairs)}
+    if not any(counts.values()):
+        raise argparse.ArgumentTypeError(f"{text!r}: select at least one mode")
     return counts
 
 
@@ -130,18 +212,20 @@ def solve_command(parser):
         "--modes",
         type=_modes_counts,
         default=None,
-        help="modes per kind, e.g. flap=4,lag=4,torsion=2",
+        help="modes per kind, e.g. flap=4,lag=4,torsion=2 (a kind not listed keeps the paper's "
+        "count; default 4 flap, 4 lag, 2 torsion)",
     )
-    parser.add_argument("--elements", type=_positive_int, default=5, help="blade finite elements")
-    parser.add_argument("--out", help="write the solution dataset to this netCDF file")
+    parser.add_argument(
+        "--elements", type=_element_count, default=5, help="blade finite elements (at most 60)"
+    )
+    _add_output_arguments(parser, "solution dataset")
 
     def run(args):
         from aeroelastic.flight import FlightCondition, SolverSettings
         from aeroelastic.results.netcdf_io import write_dataset
         from aeroelastic.trim.solve import solve
 
-        if args.out and not Path(args.out).resolve().parent.is_dir():
-            parser.error(f"--out {args.out}: the directory does not exist")
+        _check_output_file(parser, "--out", args.out, args.overwrite)
         try:
             flight = FlightCondition(mu=args.mu)
             overrides = {} if args.modes is None else {"modes": tuple(args.modes.items())}
@@ -274,6 +358,12 @@ def _int_list(text):
         raise argparse.ArgumentTypeError(f"{text!r}: expected integers, e.g. 2,3") from None
 
 
+#: Default K(psi)/Kbar bounds of rotorvib optimize: the device keeps at least a tenth of its
+#: baseline stiffness (a spring, never a negative one) and at most ten times it; the paper's
+#: optima stay within 35-160 %, so these bind only where an unbounded optimum is unphysical.
+DEFAULT_BOUNDS = (0.1, 10.0)
+
+
 def _bounds_pair(text):
     """Parse "LO,HI" into two floats."""
     try:
@@ -306,14 +396,20 @@ def optimize_command(parser):
     parser.add_argument(
         "--bounds",
         type=_bounds_pair,
-        default=None,
-        help="keep K(psi)/Kbar within LO,HI (fractions of Kbar, e.g. 0.35,1.6)",
+        default=DEFAULT_BOUNDS,
+        help="keep K(psi)/Kbar within LO,HI at every azimuth (fractions of Kbar; a device "
+        "stiffness cannot be negative)",
+    )
+    parser.add_argument(
+        "--unbounded",
+        action="store_true",
+        help="the paper's unbounded optimum (Eq. 11), where K(psi) may go negative",
     )
     parser.add_argument("--iterations", type=_positive_int, default=3, help="control updates")
     parser.add_argument(
         "--workers", type=_positive_int, default=None, help="worker processes (default: all cores)"
     )
-    parser.add_argument("--out", help="write the control dataset to this netCDF file")
+    _add_output_arguments(parser, "control dataset")
     parser.add_argument(
         "--schedule-out",
         help="write the optimal stiffness schedule to this TOML file "
@@ -329,14 +425,13 @@ def optimize_command(parser):
         from aeroelastic.structure.schedule_file import schedule_to_toml
 
         for option, path in (("--out", args.out), ("--schedule-out", args.schedule_out)):
-            if path and not Path(path).resolve().parent.is_dir():
-                parser.error(f"{option} {path}: the directory does not exist")
+            _check_output_file(parser, option, path, args.overwrite)
         try:
             flight = FlightCondition(mu=args.mu)
         except ValueError as exc:
             parser.error(str(exc))
         paper_harmonics = {"flap": [2, 3], "lag": [2, 3], "torsion": [3, 4]}
-        devices = [d.strip() for d in args.devices.split(",")]
+        devices = _distinct_names("--devices", args.devices)
         inputs = {d: args.harmonics or paper_harmonics.get(d, []) for d in devices}
         executor = None
         if args.workers is not None:
@@ -348,7 +443,7 @@ def optimize_command(parser):
                 inputs=inputs,
                 inflow=args.inflow,
                 input_weight=args.input_weight,
-                bounds=args.bounds,
+                bounds=None if args.unbounded else args.bounds,
                 iterations=args.iterations,
                 executor=executor,
                 progress=True,
@@ -481,7 +576,8 @@ def reproduce_command(parser):
     def run(args):
         from aeroelastic.app.reproduce import inflow_note, reproduce
 
-        names = None if args.studies is None else [n.strip() for n in args.studies.split(",")]
+        _check_output_dir(parser, "--out", args.out)
+        names = None if args.studies is None else _distinct_names("--studies", args.studies)
         unknown = sorted(set(names or ()) - set(STUDIES))
         if unknown:
             parser.error(f"--studies {args.studies}: unknown {unknown}; allowed {list(STUDIES)}")

@@ -82,7 +82,14 @@ def input_weights(input_weight, n_inputs):
     ndarray, shape (n_inputs, n_inputs)
         Symmetric positive semi-definite.
     """
-    weight = np.asarray(input_weight, dtype=float)
+    try:
+        if isinstance(input_weight, (str, bytes, bool)):
+            raise TypeError
+        weight = np.asarray(input_weight, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(
+            f"input_weight = {input_weight!r:.60}: must be a number >= 0 or a square matrix"
+        ) from None
     if weight.ndim == 0:
         if not (np.isfinite(weight) and weight >= 0.0):
             raise InputError(f"input_weight = {input_weight!r}: must be a number >= 0")

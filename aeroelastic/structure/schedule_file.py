@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from aeroelastic.errors import ScheduleFileError
 from aeroelastic.structure.devices import DEVICES, StiffnessSchedule
 from aeroelastic.structure.toml_file import read_toml
@@ -22,10 +24,38 @@ from aeroelastic.structure.toml_file import read_toml
 _FORMS = ({"amplitude_pct", "phase_deg"}, {"cos_pct", "sin_pct"})
 
 
-def _number(where, key, value):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ScheduleFileError(f"{where}.{key} = {value!r}: must be a finite number")
+#: Largest amplitude or part of one harmonic, % of K̄: ten times the baseline stiffness.
+MAX_PERCENT = 1000.0
+
+#: Azimuths at which a schedule's K(ψ) ≥ 0 is checked (0.1° apart: far finer than the 20/rev
+#: of the highest harmonic a file may hold).
+CHECK_SAMPLES = 3600
+
+
+def _number(where, key, value, limit=MAX_PERCENT):
+    ok = not isinstance(value, bool) and isinstance(value, (int, float))
+    if not ok or not math.isfinite(value) or abs(value) > limit:
+        raise ScheduleFileError(
+            f"{where}.{key} = {value!r}: must be a finite number within +-{limit:g}"
+        )
     return float(value)
+
+
+def check_positive(schedule, source):
+    """Raise ScheduleFileError unless every device keeps K(ψ) ≥ 0 over the revolution.
+
+    A device is a spring: a stiffness below zero is no device at all (the paper's unbounded
+    optima can ask for one; ``rotorvib optimize`` bounds K(ψ) by default).
+    """
+    psi = 2.0 * math.pi * np.arange(CHECK_SAMPLES) / CHECK_SAMPLES
+    ratio = schedule.stiffness_ratio(psi)
+    for d, device in enumerate(DEVICES):
+        k = int(np.argmin(ratio[d]))
+        if ratio[d, k] < 0.0:
+            raise ScheduleFileError(
+                f"{source}: [{device}] makes K(psi) = {100 * ratio[d, k]:.1f} % of Kbar at psi = "
+                f"{np.degrees(psi[k]):.1f} deg: a device stiffness cannot be negative"
+            )
 
 
 def schedule_from_dict(data, source="<dict>"):
@@ -52,12 +82,14 @@ def schedule_from_dict(data, source="<dict>"):
                 )
             if "amplitude_pct" in entry:
                 amplitude = _number(where, "amplitude_pct", entry["amplitude_pct"]) / 100.0
-                phase = math.radians(_number(where, "phase_deg", entry["phase_deg"]))
+                phase = math.radians(_number(where, "phase_deg", entry["phase_deg"], 1.0e4))
                 value = (amplitude * math.sin(phase), amplitude * math.cos(phase))
             else:
                 value = tuple(_number(where, k, entry[k]) / 100.0 for k in ("cos_pct", "sin_pct"))
             parts.setdefault(device, {})[int(key)] = value
-    return StiffnessSchedule.from_parts(parts)
+    schedule = StiffnessSchedule.from_parts(parts)
+    check_positive(schedule, source)
+    return schedule
 
 
 def read_schedule(path):

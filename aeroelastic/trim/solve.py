@@ -24,13 +24,19 @@ def build_problem(rotor, flight, inflow="drees", stiffness=None, settings=None):
 
     Parameters are those of :func:`solve`. Returns ``(problem, blade, settings)``.
     """
+    for name, value, kind in (
+        ("flight", flight, FlightCondition),
+        ("stiffness", stiffness, (StiffnessSchedule, type(None))),
+        ("settings", settings, (SolverSettings, type(None))),
+    ):
+        if not isinstance(value, kind):
+            expected = kind.__name__ if isinstance(kind, type) else f"{kind[0].__name__} or None"
+            raise TypeError(f"{name} = {value!r:.60}: expected a {expected}")
     rotor = rotor if isinstance(rotor, Rotor) else load_rotor(rotor)
     inflow = inflow_model(inflow, rotor)
     settings = (SolverSettings() if settings is None else settings).for_rotor(
         rotor.main_rotor.n_blades
     )
-    if not isinstance(flight, FlightCondition):
-        raise TypeError(f"flight must be a FlightCondition, got {type(flight).__name__}")
     schedule = StiffnessSchedule.baseline() if stiffness is None else stiffness
     settings.require_resolved(schedule.harmonics, "stiffness")
     basis = modal_basis(rotor, n_elements=settings.n_elements, counts=dict(settings.modes))
