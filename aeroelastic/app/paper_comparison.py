@@ -186,6 +186,9 @@ def index_table(ds):
         frame[f"K {side} [% Kbar]"] = getattr(ds[f"stiffness_{side}"], side)("device").values
         name = f"paper_stiffness_{side}"
         frame[f"paper K {side} [% Kbar]"] = ds[name].values if name in ds else np.nan
+    # the paper's unbounded optimum (Eq. 11) may ask a device for a negative stiffness, which
+    # no spring has: every such case is flagged
+    frame["K(psi) < 0"] = np.where(frame["K min [% Kbar]"] < 0.0, "yes: not physical", "no")
     return frame
 
 

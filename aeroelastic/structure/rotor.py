@@ -644,7 +644,7 @@ def rotor_from_dict(data, source="<dict>"):
         Naming the key, the value and what is allowed.
     """
     if not isinstance(data, dict):
-        raise RotorConfigError(f"{source}: a rotor description must be a table, got {data!r}")
+        raise RotorConfigError(f"{source}: a rotor description must be a table, got {_short(data)}")
     allowed = {"name", "description", *SECTIONS, *PASS_THROUGH_SECTIONS}
     unknown = sorted(set(data) - allowed)
     if unknown:
@@ -668,7 +668,7 @@ def rotor_from_dict(data, source="<dict>"):
     for section in PASS_THROUGH_SECTIONS:
         if section in data:
             if not isinstance(data[section], dict):
-                raise RotorConfigError(f"[{section}] must be a table, got {data[section]!r}")
+                raise RotorConfigError(f"[{section}] must be a table, got {_short(data[section])}")
             extra[section] = types.MappingProxyType(dict(data[section]))
     rotor = Rotor(**strings, **sections, extra_sections=types.MappingProxyType(extra))
     _check_cross_fields(rotor)
