@@ -12,6 +12,7 @@ from aeroelastic.aero.sections import (
     section_loads,
     section_velocities,
 )
+from aeroelastic.reference.analytical import rigid_blade_velocities, section_loads_by_inflow_angle
 
 AIRFOIL = dict(chord=0.08, lift_slope=5.73, cd0=0.0095, cd2=0.2)  # Table 1
 RHO = air_density_parameter(6.34, 5.73, 0.08, (1 - 0.04**3) / 3)
@@ -39,27 +40,14 @@ def test_angle_of_attack_linear_limit_and_wrapping():
     assert np.all((alpha >= -0.5 * np.pi) & (alpha < 0.5 * np.pi))
 
 
-def hand_loads(ut, up, ur, theta):
-    """Textbook form: F_z = L cos φ − D sin φ, F_x(drag, aft) = L sin φ + D cos φ (forward flow)."""
-    phi = math.atan(up / ut)
-    alpha = theta - phi
-    speed2 = ut * ut + up * up
-    q = 0.5 * RHO * AIRFOIL["chord"] * speed2
-    lift = q * AIRFOIL["lift_slope"] * alpha
-    drag = q * (AIRFOIL["cd0"] + AIRFOIL["cd2"] * alpha**2)
-    return (
-        lift * math.cos(phi) - drag * math.sin(phi),
-        -(lift * math.sin(phi) + drag * math.cos(phi)),
-        drag / math.sqrt(speed2) * ur,
-    )
-
-
 @pytest.mark.parametrize(
     ("ut", "up", "ur", "theta"), [(0.75, 0.05, 0.1, 0.15), (0.3, -0.02, -0.3, 0.05)]
 )
 def test_section_forces_match_hand_computation(ut, up, ur, theta):
     loads = section_loads(ut, up, ur, theta, air_density=RHO, **AIRFOIL)
-    normal, inplane, radial = hand_loads(ut, up, ur, theta)
+    normal, inplane, radial = section_loads_by_inflow_angle(
+        ut, up, ur, theta, air_density=RHO, **AIRFOIL
+    )
     # Same physics in another form (angles instead of velocity components): round-off only.
     assert loads.normal == pytest.approx(normal, rel=1e-13)
     assert loads.inplane == pytest.approx(inplane, rel=1e-13)
@@ -160,32 +148,12 @@ def test_velocities_of_the_undeformed_blade_are_classical():
     )
 
 
-def rigid_rotation_velocities(psi, rho, mu, lam, beta, beta_rate, zeta, zeta_rate):
-    """Exact relative air velocity of a blade rigidly flapped by β, lagged by ζ about the hub.
-
-    Section at distance ρ along the blade; (U_T, U_P, U_R) resolved on the rotated blade axes.
-    """
-    # Blade axes in the rotating hub frame: lag rotation ζ about z, then flap β about the
-    # lagged −y axis (tip up).
-    cz, sz, cb, sb = np.cos(zeta), np.sin(zeta), np.cos(beta), np.sin(beta)
-    ex = np.array([cb * cz, cb * sz, sb])
-    ey = np.array([-sz, cz, 0.0])
-    ez = np.cross(ex, ey)
-    position = rho * ex
-    # Velocity: Ω × position (Ω = ẑ) plus the rates of β and ζ.
-    omega = np.array([0.0, 0.0, 1.0 + zeta_rate])
-    velocity = np.cross(omega, position) + rho * beta_rate * np.array([-sb * cz, -sb * sz, cb])
-    air = np.array([mu * np.cos(psi), -mu * np.sin(psi), -lam])
-    rel = air - velocity
-    return -rel @ ey, -rel @ ez, rel @ ex
-
-
 def test_velocities_of_rigidly_displaced_blade_are_second_order_accurate():
     psi, rho, mu, lam = 0.7, 0.8, 0.3, 0.04
     errors = []
     for scale in (0.1, 0.05):
         beta, zeta, beta_rate, zeta_rate = 1.0 * scale, -0.6 * scale, 0.4 * scale, 0.3 * scale
-        exact = rigid_rotation_velocities(psi, rho, mu, lam, beta, beta_rate, zeta, zeta_rate)
+        exact = rigid_blade_velocities(psi, rho, mu, lam, beta, beta_rate, zeta, zeta_rate)
         # Moderate-deflection description of the same motion (second order in the angles).
         w, v = rho * beta, rho * zeta
         u = -0.5 * rho * (beta**2 + zeta**2)

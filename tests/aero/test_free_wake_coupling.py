@@ -29,7 +29,6 @@ from aeroelastic.app.wake_plots import (
 from aeroelastic.errors import WakeCouplingError
 from aeroelastic.flight import FlightCondition
 from aeroelastic.results.variables import VARIABLES
-from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
 from wake.errors import WakeConvergenceError
 from wake.settings import WakeSettings
@@ -37,19 +36,26 @@ from wake.solve import solve_wake
 
 matplotlib.use("Agg")
 
-ROTOR = load_rotor("bo105")
+pytestmark = pytest.mark.slow
+
 COARSE = {"dpsi_deg": 10.0, "n_free_turns": 3, "progress": False}
-_CACHE = {}
 
 
-def coupled(mu, coupling=None, **wake):
-    """Coarse free-wake solution of the BO-105 (the rotor file's [wake] table otherwise)."""
-    key = (mu, coupling, tuple(sorted(wake.items())))
-    if key not in _CACHE:
-        settings = wake_settings_from_rotor(ROTOR, **{**COARSE, **wake})
-        model = FreeWake(settings, CouplingSettings() if coupling is None else coupling)
-        _CACHE[key] = solve(ROTOR, FlightCondition(mu=mu), inflow=model)
-    return _CACHE[key]
+@pytest.fixture(scope="module")
+def coupled(bo105):
+    """``coupled(mu, coupling=None, **wake)``: the coarse free-wake solution of the BO-105 (the
+    rotor file's [wake] table otherwise), solved once per module and worker for each input."""
+    solutions = {}
+
+    def solution(mu, coupling=None, **wake):
+        key = (mu, coupling, tuple(sorted(wake.items())))
+        if key not in solutions:
+            settings = wake_settings_from_rotor(bo105, **{**COARSE, **wake})
+            model = FreeWake(settings, CouplingSettings() if coupling is None else coupling)
+            solutions[key] = solve(bo105, FlightCondition(mu=mu), inflow=model)
+        return solutions[key]
+
+    return solution
 
 
 def disk_mean(ds):
@@ -59,8 +65,9 @@ def disk_mean(ds):
     return np.trapezoid(lam * r, r) / np.trapezoid(r, r)
 
 
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
 @pytest.mark.parametrize("mu", [0.25, 0.30, 0.35])
-def test_converges_on_inflow_and_controls(mu):
+def test_converges_on_inflow_and_controls(mu, coupled):
     ds = coupled(mu)
     limits = CouplingSettings()
     assert float(ds.coupling_inflow_change[-1]) < limits.inflow_tolerance
@@ -70,7 +77,8 @@ def test_converges_on_inflow_and_controls(mu):
     assert abs(float(ds.trim_residual[-1])) < 1e-6
 
 
-def test_answer_does_not_depend_on_the_iteration_path():
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
+def test_answer_does_not_depend_on_the_iteration_path(coupled):
     # A different under-relaxation (and a tighter tolerance) takes another path to the fixed
     # point; the answers may differ by the remaining iteration error, about twice the last RMS
     # inflow change (≤ 2 % of the mean inflow). Measured: 0.056 points of the 4/rev loads
@@ -81,8 +89,9 @@ def test_answer_does_not_depend_on_the_iteration_path():
     assert np.max(np.abs(a.controls.values - b.controls.values)) < 0.01
 
 
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
 @pytest.mark.parametrize(("mu", "tolerance"), [(0.25, 0.15), (0.30, 0.10), (0.35, 0.10)])
-def test_mean_inflow_against_glauert(mu, tolerance):
+def test_mean_inflow_against_glauert(mu, tolerance, coupled):
     # Area mean over the aerodynamic span of the converged wake against Glauert's λ_i for the
     # same C_T, μ and shaft angle (issue 5: within 10 %, a peaked Γ(r) and discrete tip
     # vortices make the wake's mean a few % higher). At μ = 0.25 the coarse 10° wake of the
@@ -94,7 +103,8 @@ def test_mean_inflow_against_glauert(mu, tolerance):
     assert disk_mean(ds) == pytest.approx(reference, rel=tolerance)
 
 
-def test_inflow_features():
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
+def test_inflow_features(coupled):
     ds = coupled(0.25)
     lam = ds.lambda_induced.transpose("wake_psi_blade", "wake_r")
     psi = np.rad2deg(lam.wake_psi_blade.values)
@@ -116,7 +126,8 @@ def test_inflow_features():
         assert np.max(jump[side]) > 0.5 * mean
 
 
-def test_hub_loads_converge_with_wake_resolution_and_turns():
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
+def test_hub_loads_converge_with_wake_resolution_and_turns(coupled):
     # Coarse ladder here (15° → 10°, 2 → 3 free turns); 10° → 5° with 4 turns is in the docs
     # (largest change 0.7 % of Mz0 there). The N_b/rev loads are in % of Fz0 / Mz0; the change
     # from 15° to 10° is measured 1.65 (Mx), halving the step from 10° to 5° gives 0.55–0.7:
@@ -130,7 +141,8 @@ def test_hub_loads_converge_with_wake_resolution_and_turns():
     assert float(np.max(np.abs(turns))) < 0.2  # measured 0.02
 
 
-def test_dataset_contents():
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
+def test_dataset_contents(coupled):
     ds = coupled(0.30)
     assert ds.wake_geometry.dims == ("blade", "wake_psi", "wake_zeta", "xyz")
     assert ds.wake_geometry.sizes["blade"] == 4 and ds.wake_geometry.sizes["wake_psi"] == 36
@@ -149,20 +161,22 @@ def test_dataset_contents():
     assert ds.attrs["wake_near_wake_deg"] == 60.0  # the rotor file's [wake] table was used
 
 
-def test_non_convergence_raises_with_history():
+def test_non_convergence_raises_with_history(coupled):
     with pytest.raises(WakeCouplingError) as info:
         coupled(0.30, coupling=CouplingSettings(max_iterations=2))
     assert len(info.value.residual_history) == 2
     assert len(info.value.history["controls_change_deg"]) == 2
 
 
-def test_root_load_report_beside_table_2b():
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
+def test_root_load_report_beside_table_2b(coupled):
     lines = _root_load_report(coupled(0.30))
     assert sum(line.startswith("Mbeta") for line in lines) == 1
     assert sum("T.2b" in line for line in lines) == 6  # the paper's row under each of ours
 
 
-def test_figures():
+@pytest.mark.xdist_group("free_wake")  # one worker shares the solutions
+def test_figures(coupled):
     ds = coupled(0.30)
     for fig, n_axes in (
         (plot_wake_geometry(ds), 2),
@@ -227,11 +241,13 @@ def test_relaxation_is_halved_only_when_the_iteration_stalls():
         CouplingSettings(relaxation=0.2, min_relaxation=0.3)
 
 
-def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage(monkeypatch):
+def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage(
+    monkeypatch, bo105
+):
     # The coarse wake only supplies the start (the answer is the fine wake's fixed point), so
     # its failure must not end the solution; a failure of the fine stage still raises, with an
     # error that pickles (a study's worker process sends it back to the parent).
-    fine = wake_settings_from_rotor(ROTOR)  # 5 deg: the default coupling adds a 10 deg stage
+    fine = wake_settings_from_rotor(bo105)  # 5 deg: the default coupling adds a 10 deg stage
     calls = []
 
     def fake_iterate(problem, relaxation, state, settings, coupling, history, bar):

@@ -17,7 +17,6 @@ from aeroelastic.aero.inflow import (
 )
 from aeroelastic.aero.momentum import glauert_induced_inflow, glauert_inflow
 from aeroelastic.errors import InflowConvergenceError
-from aeroelastic.structure.rotor import load_rotor
 
 CT = 0.0070  # C_T/σ = 0.07 with σ = 0.1 (Table 1)
 
@@ -102,7 +101,7 @@ def test_interface_and_errors():
     assert info.value.iterations == 1 and len(info.value.residual_history) == 1
 
 
-def test_models_are_values_resolved_from_names_in_one_place():
+def test_models_are_values_resolved_from_names_in_one_place(bo105):
     # A model is an immutable value: equal models compare equal, and its field depends on the
     # state passed in, not on an earlier call.
     assert DreesInflow() == inflow_model("drees") and UniformInflow() == inflow_model("uniform")
@@ -112,7 +111,7 @@ def test_models_are_values_resolved_from_names_in_one_place():
     model.field(high)
     np.testing.assert_array_equal(model.field(low)(np.zeros(1), np.ones(1)), first)
     # the free wake by name takes the rotor file's [wake] table (near_wake_deg = 60 there)
-    rotor = load_rotor("bo105")
+    rotor = bo105
     wake = inflow_model("free-wake", rotor)
     assert isinstance(wake, FreeWake) and wake.settings.near_wake_deg == 60.0
     assert inflow_model(wake, rotor) is wake  # a model with its settings is used as given

@@ -17,11 +17,12 @@ from aeroelastic.app.studies.runner import Case, run_study  # noqa: E402
 from aeroelastic.control.optimize import optimize_stiffness  # noqa: E402
 from aeroelastic.executor import SerialExecutor  # noqa: E402
 from aeroelastic.flight import FlightCondition, SolverSettings  # noqa: E402
-from aeroelastic.structure.rotor import load_rotor  # noqa: E402
 from aeroelastic.trim.solve import solve  # noqa: E402
 
 SERIAL = SerialExecutor()
-ROTOR = load_rotor("bo105")
+
+#: one worker of the test run starts the module's cluster
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("dask")]
 
 
 @pytest.fixture(scope="module")
@@ -36,13 +37,13 @@ def client():
         yield c
 
 
-def test_study_on_a_cluster_equals_serial_and_resumes_from_its_files(client, tmp_path):
+def test_study_on_a_cluster_equals_serial_and_resumes_from_its_files(client, tmp_path, bo105):
     cases = [
         Case(
             f"mu{mu}",
             solve,
             {
-                "rotor": ROTOR,
+                "rotor": bo105,
                 "flight": FlightCondition(mu),
                 "inflow": "drees",
                 "settings": QUICK_SETTINGS,
@@ -65,14 +66,14 @@ def test_study_on_a_cluster_equals_serial_and_resumes_from_its_files(client, tmp
         np.testing.assert_array_equal(r.hub_vibration, c.hub_vibration)
 
 
-def test_transfer_matrix_columns_on_a_cluster_equal_serial(client):
+def test_transfer_matrix_columns_on_a_cluster_equal_serial(client, bo105):
     kwargs = {
         "inputs": {"flap": [2, 3]},
         "iterations": 1,
         "settings": SolverSettings(time_elements=6, time_order=4),
     }
     flight = FlightCondition(mu=0.3)
-    serial = optimize_stiffness(ROTOR, flight, executor=SERIAL, **kwargs)
-    on_cluster = optimize_stiffness(ROTOR, flight, executor=client, **kwargs)
+    serial = optimize_stiffness(bo105, flight, executor=SERIAL, **kwargs)
+    on_cluster = optimize_stiffness(bo105, flight, executor=client, **kwargs)
     np.testing.assert_allclose(on_cluster.T.values, serial.T.values, rtol=1e-12, atol=0.0)
     np.testing.assert_allclose(on_cluster.u_optimal, serial.u_optimal, rtol=1e-12, atol=0.0)

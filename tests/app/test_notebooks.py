@@ -4,6 +4,7 @@ quick mode with Drees inflow, drawing its figures and tables (about 2 min for al
 from __future__ import annotations
 
 import importlib.util
+import shutil
 import time
 from pathlib import Path
 
@@ -11,13 +12,15 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
-NOTEBOOK_DIR = Path(__file__).resolve().parents[1] / "study_notebooks"
+NOTEBOOK_DIR = Path(__file__).resolve().parents[2] / "study_notebooks"
 _spec = importlib.util.spec_from_file_location(
     "build_notebooks", NOTEBOOK_DIR / "build_notebooks.py"
 )
 build_notebooks = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(build_notebooks)
 STEMS = list(build_notebooks.NOTEBOOKS)
+
+pytestmark = pytest.mark.slow
 
 #: The line every notebook with a μ = 0.3 study must print when run with Drees inflow.
 STAND_IN = "Drees inflow stand-in for the paper's free wake"
@@ -41,12 +44,19 @@ def test_seven_notebooks_committed_as_built_without_outputs():
 
 
 @pytest.fixture(scope="module")
-def results_dir(tmp_path_factory):
-    """One results directory for the notebooks: 04 reloads the cases 03 computed."""
-    return tmp_path_factory.mktemp("notebook_results")
+def results_dir(tmp_path_factory, quick_reproduce):
+    """One results directory for the notebooks (04 reloads the cases 03 computed), holding a
+    copy of the finished cases of the session's ``rotorvib reproduce --quick --inflow drees``:
+    the notebooks compute the same studies through the same ``STUDIES`` (the cases are keyed
+    by their inputs), so they load them and draw. Fig. 8's two cases are left out, so that
+    notebook 02 still computes a study in its kernel (a spawn pool of two workers)."""
+    out = tmp_path_factory.mktemp("notebook_results")
+    shutil.copytree(quick_reproduce[0] / "cases", out, dirs_exist_ok=True)
+    shutil.rmtree(out / "flap_mode_convergence")
+    return out
 
 
-@pytest.mark.xdist_group("notebooks")
+@pytest.mark.xdist_group("reproduce")  # with the run whose cases it loads
 @pytest.mark.parametrize("stem", STEMS)
 def test_notebook_runs_in_quick_mode(stem, results_dir):
     nb = nbformat.read(NOTEBOOK_DIR / f"{stem}.ipynb", as_version=4)

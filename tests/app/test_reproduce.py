@@ -20,6 +20,8 @@ from aeroelastic.app import reproduce as rp
 from aeroelastic.app.paper import paper_tables
 from aeroelastic.results.netcdf_io import read_dataset
 
+pytestmark = pytest.mark.slow
+
 STAND_IN = "Drees inflow stand-in for the paper's free wake"
 #: Every paper table and figure the report must put ours beside (the issue's list).
 HEADINGS = [
@@ -53,13 +55,14 @@ def _table_rows(report, heading):
     return [[c.strip() for c in line.strip("|").split("|")] for line in block.splitlines()[2:]]
 
 
-@pytest.fixture(scope="module")
-def quick_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("reproduce")
-    result = _rotorvib("reproduce", "--quick", "--inflow", "drees", "--out", str(out))
-    return out, result
+@pytest.fixture
+def quick_run(quick_reproduce):
+    """The session's quick Drees run (``tests/conftest.py``): its output directory, to read
+    only, and the completed process."""
+    return quick_reproduce
 
 
+@pytest.mark.xdist_group("reproduce")
 def test_quick_drees_run_writes_datasets_figures_and_report(quick_run):
     out, result = quick_run
     assert result.returncode == 0, result.stderr[-3000:]
@@ -82,6 +85,7 @@ def test_quick_drees_run_writes_datasets_figures_and_report(quick_run):
         assert re.search(rf"\| {name} \| [^|]+ \| \d+\.\d \| ok \|", report), name
 
 
+@pytest.mark.xdist_group("reproduce")
 def test_report_numbers_are_the_datasets_and_the_papers(quick_run):
     out, _ = quick_run
     report = (out / "report.md").read_text()
@@ -114,8 +118,11 @@ def test_report_numbers_are_the_datasets_and_the_papers(quick_run):
     assert float(speed["0.3"][2]) == 100.0
 
 
-def test_rerun_resumes_without_recomputing(quick_run):
-    out, _ = quick_run
+@pytest.mark.xdist_group("reproduce")
+def test_rerun_resumes_without_recomputing(quick_run, tmp_path):
+    # on a copy of the session's run, which other tests read meanwhile
+    out = tmp_path / "run"
+    shutil.copytree(quick_run[0], out)
     cases = sorted((out / "cases").rglob("*.nc"))
     stamps = {p: p.stat().st_mtime_ns for p in cases}
     before = (out / "report.md").read_text()

@@ -33,7 +33,6 @@ from aeroelastic.flight import FlightCondition, SolverSettings
 from aeroelastic.results.netcdf_io import read_dataset, write_dataset
 from aeroelastic.structure.devices import StiffnessSchedule
 from aeroelastic.structure.fe_convergence import fe_convergence
-from aeroelastic.structure.rotor import load_rotor
 
 #: Coarser than quick, to keep the module fast: 4 x order-4 time elements, 2 flap, 2 lag and 1
 #: torsion mode (the studies' logic does not depend on the resolution).
@@ -41,6 +40,8 @@ TEST_SETTINGS = SolverSettings(
     time_elements=4, time_order=4, modes=(("flap", 2), ("lag", 2), ("torsion", 1))
 )
 DREES = {"inflow": "drees", "quick": True, "settings": TEST_SETTINGS}
+
+pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="module")
@@ -92,10 +93,11 @@ def _files(results, study):
     return {p.name: p.stat().st_mtime_ns for p in (results / study).glob("*.nc")}
 
 
-def test_element_convergence_study_is_fe_convergence_with_table1(results):
+@pytest.mark.xdist_group("studies")
+def test_element_convergence_study_is_fe_convergence_with_table1(results, bo105):
     ds = element_convergence_study(results_dir=results, quick=True)
     assert list(ds.n_elements.values) == [5, 11, 19]
-    direct = fe_convergence(load_rotor("bo105"), element_counts=[5, 11, 19])
+    direct = fe_convergence(bo105, element_counts=[5, 11, 19])
     np.testing.assert_array_equal(ds.frequency, direct.frequency)  # the same computation
     # 5 elements vs Table 1: the validated 0.5 % (flap, lag) and 1.5 % (torsion, k_m not in
     # Table 1) of docs/validation.md; 19 elements move no frequency by 1.2 % (docs/model.md §2)
@@ -109,7 +111,8 @@ def test_element_convergence_study_is_fe_convergence_with_table1(results):
     assert _files(results, "element_convergence") == before  # loaded, not rewritten
 
 
-def test_tables_a1_a2_each_device_alone(drees_single, pool):
+@pytest.mark.xdist_group("studies")
+def test_tables_a1_a2_each_device_alone(drees_single, pool, bo105):
     ds = drees_single
     assert list(ds.case.values) == ["flap", "lag", "torsion"]
     assert ds.attrs["mu"] == 0.35 and ds.attrs["inflow_model"] == "drees"
@@ -126,7 +129,7 @@ def test_tables_a1_a2_each_device_alone(drees_single, pool):
     assert np.isnan(amp.sel(device="flap")).all() and np.isfinite(amp.sel(device="lag")).sum() == 2
     # the stacked flap case is the direct optimisation with the same arguments
     direct = optimize_stiffness(
-        load_rotor("bo105"),
+        bo105,
         FlightCondition(0.35),
         inputs={"flap": [2, 3]},
         inflow="drees",
@@ -144,6 +147,7 @@ def test_tables_a1_a2_each_device_alone(drees_single, pool):
     _assert_labelled(ds)
 
 
+@pytest.mark.xdist_group("studies")
 def test_fig8_reuses_table_a1_flap_input_and_runs_in_two_workers(results, drees_single, pool):
     before = _files(results, "single_device_drees")
     ds = flap_mode_convergence_study(
@@ -188,6 +192,7 @@ def test_a_study_resumes_after_losing_a_case(tmp_path):
         assert (p.stat().st_ino, p.stat().st_mtime_ns) == stamps[p]
 
 
+@pytest.mark.xdist_group("studies")
 def test_tables_3_to_5_each_device_alone(single):
     ds = single
     assert list(ds.case.values) == [
@@ -219,6 +224,7 @@ def test_tables_3_to_5_each_device_alone(single):
     _assert_labelled(ds)
 
 
+@pytest.mark.xdist_group("studies")
 def test_tables_6_7_flap_and_lag_together(flap_lag):
     ds = flap_lag
     assert list(ds.case.values) == ["flap+lag"]
@@ -231,6 +237,7 @@ def test_tables_6_7_flap_and_lag_together(flap_lag):
     _assert_labelled(ds)
 
 
+@pytest.mark.xdist_group("studies")
 def test_bounded_study_keeps_the_stiffness_in_range_and_is_its_own_case(results, flap_lag, pool):
     ds = flap_lag_study(bounds=(0.8, 1.2), results_dir=results, executor=pool, **DREES)
     assert len(_files(results, "flap_lag")) == 2  # bounds are an input: a new case, a new file
@@ -242,6 +249,7 @@ def test_bounded_study_keeps_the_stiffness_in_range_and_is_its_own_case(results,
     assert float(ds.J_z_final.squeeze()) > float(flap_lag.J_z_final.squeeze())
 
 
+@pytest.mark.xdist_group("studies")
 def test_flexure_sweep_shares_the_nominal_rotor_and_normalises_on_it(results, flexure):
     ds = flexure
     assert ds.J_z_final.dims == ("stiffness", "flexure_scale")
@@ -257,6 +265,7 @@ def test_flexure_sweep_shares_the_nominal_rotor_and_normalises_on_it(results, fl
     _assert_labelled(ds)
 
 
+@pytest.mark.xdist_group("studies")
 def test_forward_speed_normalises_on_the_mu_030_baseline(speed):
     ds = speed
     assert list(ds.mu.values) == [0.3, 0.35]  # the reference is added to the sweep
@@ -292,6 +301,7 @@ def test_stacking_outer_joins_labels_and_keeps_conflicting_label_coordinates():
     assert list(out.case_key.values) == ["a", "b"]
 
 
+@pytest.mark.xdist_group("studies")
 def test_study_datasets_round_trip_through_netcdf(tmp_path, drees_single, flexure):
     for i, ds in enumerate((drees_single, flexure)):
         path = write_dataset(ds, tmp_path / f"study{i}.nc")
@@ -304,6 +314,7 @@ def test_unknown_inflow_is_refused_before_any_case(tmp_path):
     assert not any(tmp_path.iterdir())
 
 
+@pytest.mark.xdist_group("studies")
 def test_figures_draw_from_the_study_datasets(
     tmp_path, results, drees_single, single, flap_lag, flexure, speed
 ):

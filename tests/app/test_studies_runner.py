@@ -21,7 +21,6 @@ from aeroelastic.app.studies.runner import Case, canonical, case_path, run_study
 from aeroelastic.executor import SerialExecutor, local_pool
 from aeroelastic.flight import FlightCondition, SolverSettings
 from aeroelastic.structure.devices import StiffnessSchedule
-from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
 
 SERIAL = SerialExecutor()
@@ -111,8 +110,8 @@ def test_changed_input_is_recomputed_not_served_stale(tmp_path):
     assert _calls(log) == [3, 4, 5] and float(fifth.y) == 25.0
 
 
-def test_case_keys_are_stable_across_processes_and_change_with_every_input():
-    rotor = load_rotor("bo105")
+def test_case_keys_are_stable_across_processes_and_change_with_every_input(bo105):
+    rotor = bo105
     schedule = StiffnessSchedule.from_amplitude_phase({"flap": {2: (0.184, 44.4)}})
     base = {
         "rotor": rotor,
@@ -166,8 +165,8 @@ def test_bad_cases_are_refused():
     assert canonical(np.float64(0.1)) == 0.1 and canonical((1, np.arange(2))) == [1, [0, 1]]
 
 
-def test_parallel_solves_in_two_spawn_workers_equal_serial(tmp_path):
-    rotor = load_rotor("bo105")
+def test_parallel_solves_in_two_spawn_workers_equal_serial(tmp_path, bo105):
+    rotor = bo105
     cases = [
         Case(
             f"mu{mu}",

@@ -11,27 +11,38 @@ from aeroelastic.executor import SerialExecutor, local_pool
 from aeroelastic.flight import FlightCondition, SolverSettings
 from aeroelastic.results.netcdf_io import read_dataset, write_dataset
 from aeroelastic.structure.devices import StiffnessSchedule
-from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
 
 #: 6 quartic temporal elements: 4/rev hub loads within 1.5 % of the default (8 quintic)
 #: settings, at about half the cost.
 COARSE = SolverSettings(time_elements=6, time_order=4)
 FLIGHT = FlightCondition(mu=0.3)
-ROTOR = load_rotor("bo105")
 FLAP = {"flap": [2, 3]}
 
 
-def _optimize(**kwargs):
-    kwargs.setdefault("executor", SerialExecutor())  # one solve is 0.1 s: no pool start-up
-    return optimize_stiffness(ROTOR, FLIGHT, settings=COARSE, **kwargs)
+@pytest.fixture(scope="module")
+def optimize(bo105):
+    """``optimize_stiffness`` of the BO-105 at μ = 0.3, coarse settings, serial by default."""
+
+    def run(**kwargs):
+        kwargs.setdefault("executor", SerialExecutor())  # one solve is 0.1 s: no pool start-up
+        return optimize_stiffness(bo105, FLIGHT, settings=COARSE, **kwargs)
+
+    return run
 
 
 @pytest.fixture(scope="module")
-def flap_lag():
-    return _optimize(iterations=3)
+def flap_lag(optimize):
+    return optimize(iterations=3)
 
 
+@pytest.fixture(scope="module")
+def flap_one_update(optimize):
+    """The 2,3/rev flap optimum after one update (serial), which two tests compare with."""
+    return optimize(inputs=FLAP, iterations=1)
+
+
+@pytest.mark.xdist_group("control_optimize")  # shares the module's optima
 def test_baseline_index_is_100_and_the_optimum_never_raises_J(flap_lag):
     ds = flap_lag
     assert float(ds.J_z[0]) == pytest.approx(100.0, rel=1e-12)  # W_z normalises to it
@@ -43,7 +54,8 @@ def test_baseline_index_is_100_and_the_optimum_never_raises_J(flap_lag):
     assert np.all(np.diff(ds.z_change.values[1:]) < 0.0)
 
 
-def test_reported_optimum_reproduces_its_J_z_from_amplitude_and_phase(flap_lag):
+@pytest.mark.xdist_group("control_optimize")  # shares the module's optima
+def test_reported_optimum_reproduces_its_J_z_from_amplitude_and_phase(flap_lag, bo105):
     # independent path: the paper-style amplitudes/phases → the paper's Eq. 5 schedule → solve
     ds = flap_lag
     terms = {
@@ -53,7 +65,7 @@ def test_reported_optimum_reproduces_its_J_z_from_amplitude_and_phase(flap_lag):
         for d in ds.device.values
     }  # fmt: skip
     solution = solve(
-        ROTOR, FLIGHT, stiffness=StiffnessSchedule.from_amplitude_phase(terms), settings=COARSE
+        bo105, FLIGHT, stiffness=StiffnessSchedule.from_amplitude_phase(terms), settings=COARSE
     )
     reference = np.repeat([ds.attrs["Fz0_baseline_lb"], ds.attrs["Mz0_baseline_ft_lb"]], 3)
     z, z0 = hub_outputs(solution, reference).reshape(6, 2), ds.z_baseline.values.reshape(6, 2)
@@ -63,6 +75,7 @@ def test_reported_optimum_reproduces_its_J_z_from_amplitude_and_phase(flap_lag):
     assert np.allclose(ds.hub_vibration_controlled, solution.hub_vibration, rtol=1e-6)
 
 
+@pytest.mark.xdist_group("control_optimize")  # shares the module's optima
 def test_dataset_labels_units_and_netcdf_round_trip(flap_lag, tmp_path):
     ds = flap_lag
     assert (
@@ -83,9 +96,9 @@ def test_dataset_labels_units_and_netcdf_round_trip(flap_lag, tmp_path):
     assert back.attrs["inputs"] == ds.attrs["inputs"]
 
 
-def test_transfer_matrix_does_not_depend_on_the_step_beyond_difference_error():
+def test_transfer_matrix_does_not_depend_on_the_step_beyond_difference_error(optimize):
     t = {  # one harmonic (two columns) keeps it cheap; the columns are alike
-        (h, d): _optimize(inputs={"flap": [3]}, iterations=1, perturbation=h, difference=d).T.values
+        (h, d): optimize(inputs={"flap": [3]}, iterations=1, perturbation=h, difference=d).T.values
         for h in (0.005, 0.02)
         for d in ("forward", "central")
     }
@@ -101,11 +114,12 @@ def test_transfer_matrix_does_not_depend_on_the_step_beyond_difference_error():
     assert error((0.02, "central")) < 2e-5
 
 
-def test_bounded_mode_keeps_K_within_bounds_at_every_azimuth():
+@pytest.mark.xdist_group("control_optimize")  # shares the module's optima
+def test_bounded_mode_keeps_K_within_bounds_at_every_azimuth(optimize, flap_one_update):
     lo, hi = 0.75, 1.25
-    free = _optimize(inputs=FLAP, iterations=1)
+    free = flap_one_update
     assert free.stiffness_min.item() < 100 * lo and free.stiffness_max.item() > 100 * hi
-    ds = _optimize(inputs=FLAP, iterations=2, bounds=(lo, hi))
+    ds = optimize(inputs=FLAP, iterations=2, bounds=(lo, hi))
     u = ds.u_optimal.values
     psi = np.linspace(0.0, 2 * np.pi, 36001)
     k = 1 + u[0] * np.cos(2 * psi) + u[1] * np.sin(2 * psi) + u[2] * np.cos(3 * psi)
@@ -119,10 +133,11 @@ def test_bounded_mode_keeps_K_within_bounds_at_every_azimuth():
     assert free.J.values[-1] < ds.J.values[-1] < 100.0
 
 
-def test_process_pool_gives_the_same_result_as_serial():
-    serial = _optimize(inputs=FLAP, iterations=1)
+@pytest.mark.xdist_group("control_optimize")  # shares the module's optima
+def test_process_pool_gives_the_same_result_as_serial(optimize, flap_one_update):
+    serial = flap_one_update
     with local_pool(2) as pool:
-        pooled = _optimize(inputs=FLAP, iterations=1, executor=pool)
+        pooled = optimize(inputs=FLAP, iterations=1, executor=pool)
     # the same deterministic solutions, computed in other processes
     assert np.allclose(pooled.T.values, serial.T.values, rtol=1e-12, atol=0.0)
     assert np.allclose(pooled.u_optimal.values, serial.u_optimal.values, rtol=1e-12, atol=0.0)
@@ -142,6 +157,6 @@ def test_process_pool_gives_the_same_result_as_serial():
         ({"inputs": {"rotor": [2]}}, "rotor"),
     ],
 )
-def test_bad_arguments_are_clear_errors_before_any_solve(kwargs, message):
+def test_bad_arguments_are_clear_errors_before_any_solve(kwargs, message, bo105):
     with pytest.raises(InputError, match=message):
-        optimize_stiffness(ROTOR, FLIGHT, executor=SerialExecutor(), **kwargs)
+        optimize_stiffness(bo105, FLIGHT, executor=SerialExecutor(), **kwargs)

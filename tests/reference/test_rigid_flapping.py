@@ -9,8 +9,9 @@ I_k = ∫_{r0}^1 r^k dr,
 
 s = sin ψ, c = cos ψ, θ_c = θ0 + θ1c c + θ1s s; for r0 = 0 it is the textbook
 β'' + (γ/8)(1 + (4/3)μ s)β' + (ν² + (γ/8)((4/3)μc + μ² sin2ψ/2))β = (γ/8)(...). It is solved
-here by Fourier collocation (spectrally exact); the nonlinear model must approach it as the
-angles shrink, with a difference quadratic in the angles.
+by Fourier collocation (spectrally exact) in ``aeroelastic.reference.analytical``, which also
+has its coning in closed form; the nonlinear model must approach it as the angles shrink, with
+a difference quadratic in the angles.
 """
 
 import numpy as np
@@ -18,13 +19,14 @@ import pytest
 
 from aeroelastic.aero.inflow import DreesInflow, InflowState
 from aeroelastic.aero.sections import air_density_parameter
+from aeroelastic.reference.analytical import classical_coning, classical_flap_harmonics
 from aeroelastic.reference.rigid_flap import RigidFlapBlade
 from aeroelastic.reference.time_marching import shoot_periodic
 from aeroelastic.response.temporal_fe import solve_periodic
-from tests.test_temporal_fe import fourier_collocation
 
 LOCK, A, CHORD = 6.34, 5.73, 0.08
 RHO = air_density_parameter(LOCK, A, CHORD)  # blade hinged on the axis: I_b = 1/3
+AIRFOIL = dict(air_density=RHO, chord=CHORD, lift_slope=A)
 CONTROLS = dict(collective=0.25, twist=-0.14, cyclic_cos=0.02, cyclic_sin=-0.08)
 INFLOW = 0.05
 
@@ -53,34 +55,11 @@ def blade(scale, mu, nu, cutout, drag=False):
 
 
 def classical_harmonics(scale, mu, nu, cutout, n_harmonics=3):
-    """Harmonics (K+1, 2) of the classical linear flap equation, by Fourier collocation."""
-    moments = {k: (1 - cutout ** (k + 1)) / (k + 1) for k in range(1, 5)}
-    ka = 0.5 * RHO * CHORD * A / (1.0 / 3.0)
-    t0, ttw, t1c, t1s = (
-        scale * CONTROLS[k] for k in ("collective", "twist", "cyclic_cos", "cyclic_sin")
+    """Harmonics (K+1, 2) of the classical linear flap equation with all angles scaled."""
+    controls = {key: scale * value for key, value in CONTROLS.items()}
+    return classical_flap_harmonics(
+        mu, nu, cutout, inflow=scale * INFLOW, n_harmonics=n_harmonics, **AIRFOIL, **controls
     )
-    lam = scale * INFLOW
-
-    def damping(psi):
-        return ka * (moments[3] + mu * np.sin(psi) * moments[2])
-
-    def stiffness(psi):
-        return nu**2 + ka * mu * np.cos(psi) * (moments[2] + mu * np.sin(psi) * moments[1])
-
-    def forcing(psi):
-        s, c = np.sin(psi), np.cos(psi)
-        theta = t0 + t1c * c + t1s * s
-        return ka * (
-            theta * (moments[3] + 2 * mu * s * moments[2] + mu**2 * s**2 * moments[1])
-            + ttw * (moments[4] + 2 * mu * s * moments[3] + mu**2 * s**2 * moments[2])
-            - lam * (moments[2] + mu * s * moments[1])
-        )
-
-    psi, beta = fourier_collocation(damping, stiffness, forcing, 64)
-    h = np.fft.rfft(beta)[: n_harmonics + 1] / psi.size * 2
-    out = np.stack([h.real, -h.imag], axis=1)
-    out[0, 0] *= 0.5
-    return out
 
 
 def tfe_harmonics(model, n_harmonics=3):
@@ -129,27 +108,9 @@ def test_hover_closed_form():
 
 
 def coning_closed_form(mu, nu, cutout, beta2s):
-    """β0 from the constant term of the classical equation, exact (harmonic balance).
-
-    ν²β0 = (K_a/I_b)[θ0(I3 + μ²I1/2) + μθ1s I2 + θ_tw(I4 + μ²I2/2) − λI2 − μ²I1β2s/4]; the β1c
-    terms cancel. For r0 = 0 (K_a/I_b = γ/2) it is Johnson's
-    ν²β0 = γ[θ0(1 + μ²)/8 + θ_tw(1 + 5μ²/6)/10 + μθ1s/6 − λ/6] plus the usually dropped
-    −γμ²β2s/16, the 2/rev sine flapping coupled in through μ² cos ψ sin ψ.
-    """
-    i1, i2, i3, i4 = ((1 - cutout ** (k + 1)) / (k + 1) for k in (1, 2, 3, 4))
-    ka = 0.5 * RHO * CHORD * A / (1.0 / 3.0)
-    theta0, twist, t1s = CONTROLS["collective"], CONTROLS["twist"], CONTROLS["cyclic_sin"]
-    return (
-        ka
-        / nu**2
-        * (
-            theta0 * (i3 + mu**2 * i1 / 2)
-            + mu * t1s * i2
-            + twist * (i4 + mu**2 * i2 / 2)
-            - INFLOW * i2
-            - mu**2 * i1 * beta2s / 4
-        )
-    )
+    """β0 of the classical equation, exact (harmonic balance), at the unscaled angles."""
+    controls = {key: CONTROLS[key] for key in ("collective", "twist", "cyclic_sin")}
+    return classical_coning(mu, nu, cutout, beta2s, inflow=INFLOW, **AIRFOIL, **controls)
 
 
 def test_coning_closed_form_in_forward_flight():

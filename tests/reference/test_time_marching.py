@@ -4,17 +4,19 @@ import numpy as np
 import pytest
 
 from aeroelastic.errors import ResponseConvergenceError
+from aeroelastic.reference.analytical import forced_oscillator_response, fourier_collocation
 from aeroelastic.reference.time_marching import march_to_periodic, shoot_periodic
 from aeroelastic.response.temporal_fe import SecondOrderSystem
-from tests.test_temporal_fe import (
+from tests.response.test_temporal_fe import (
     flap_damping,
     flap_forcing,
     flap_stiffness,
     flap_system,
-    fourier_collocation,
 )
 
 OMEGA, ZETA = 1.3, 0.2
+#: cos ψ + 0.5 sin 2ψ as (harmonic, amplitude, phase) terms of Σ a cos(nψ + φ)
+FORCING = ((1, 1.0, 0.0), (2, 0.5, -0.5 * np.pi))
 
 
 def oscillator(damping_ratio=ZETA):
@@ -28,12 +30,8 @@ def oscillator(damping_ratio=ZETA):
 
 
 def oscillator_exact(psi):
-    """Steady-state response, each harmonic n from the complex receptance 1/(ω² − n² + 2iζωn)."""
-    out = np.zeros_like(psi)
-    for n, amplitude, phase in ((1, 1.0, 0.0), (2, 0.5, -0.5 * np.pi)):
-        h = 1.0 / (OMEGA**2 - n**2 + 2j * ZETA * OMEGA * n)
-        out += amplitude * np.real(h * np.exp(1j * (n * psi + phase)))
-    return out
+    """Steady-state response to the forcing of :func:`oscillator` (closed form)."""
+    return forced_oscillator_response(psi, OMEGA, ZETA, FORCING)
 
 
 @pytest.mark.parametrize("solver", [march_to_periodic, shoot_periodic])

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from aeroelastic.errors import ResponseConvergenceError
+from aeroelastic.reference.analytical import fourier_collocation
 from aeroelastic.reference.time_marching import shoot_periodic
 from aeroelastic.response.temporal_fe import (
     SecondOrderSystem,
@@ -21,23 +22,6 @@ from aeroelastic.response.temporal_fe import (
 )
 
 LOCK, MU, NU = 6.34, 0.3, 1.15
-
-
-def fourier_collocation(damping, stiffness, forcing, n_points=96):
-    """Periodic solution of x'' + c(ψ) x' + k(ψ) x = f(ψ) by Fourier collocation.
-
-    c, k, f are callables of ψ (n_points,). Returns (psi, x) on n_points equal azimuths. The
-    error decays geometrically with n_points for smooth periodic coefficients.
-    """
-    psi = 2.0 * np.pi * np.arange(n_points) / n_points
-    k = np.fft.fftfreq(n_points, 1.0 / n_points)
-    if n_points % 2 == 0:
-        k[n_points // 2] = 0.0  # the Nyquist mode has no resolvable derivative
-    eye = np.eye(n_points)
-    d1 = np.real(np.fft.ifft(1j * k[:, None] * np.fft.fft(eye, axis=0), axis=0))
-    d2 = np.real(np.fft.ifft(-(k[:, None] ** 2) * np.fft.fft(eye, axis=0), axis=0))
-    matrix = d2 + np.diag(damping(psi)) @ d1 + np.diag(stiffness(psi))
-    return psi, np.linalg.solve(matrix, forcing(psi))
 
 
 def flap_damping(psi):

@@ -6,26 +6,24 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from aeroelastic import load_rotor, natural_modes
+from aeroelastic import natural_modes
 from aeroelastic.results.netcdf_io import netcdf_safe, read_dataset, write_dataset
 from aeroelastic.structure.fe_convergence import fe_convergence
 
-BO105 = load_rotor("bo105")
 
-
-def test_modes_round_trip(tmp_path):
-    ds = natural_modes(BO105)
+def test_modes_round_trip(tmp_path, bo105):
+    ds = natural_modes(bo105)
     path = write_dataset(ds, tmp_path / "modes.nc")
     back = read_dataset(path)
     xr.testing.assert_identical(back.drop_vars(["kind", "label"]), ds.drop_vars(["kind", "label"]))
     assert list(back.kind.values) == list(ds.kind.values)
     assert list(back.label.values) == list(ds.label.values)
     # the rotor file travels with the result and rebuilds the same rotor
-    assert json.loads(back.attrs["rotor_file"]) == BO105.to_dict()
+    assert json.loads(back.attrs["rotor_file"]) == bo105.to_dict()
 
 
-def test_convergence_dataset_writes(tmp_path):
-    ds = fe_convergence(BO105, element_counts=(5, 9))
+def test_convergence_dataset_writes(tmp_path, bo105):
+    ds = fe_convergence(bo105, element_counts=(5, 9))
     back = read_dataset(write_dataset(ds, tmp_path / "conv.nc"))
     np.testing.assert_array_equal(back.frequency.values, ds.frequency.values)
     assert list(back.n_elements.values) == [5, 9]
@@ -44,9 +42,9 @@ def test_attributes_made_netcdf_safe():
     assert ds.x.attrs["flag"] is True  # the input is not modified
 
 
-def test_failed_write_keeps_previous_file(tmp_path):
+def test_failed_write_keeps_previous_file(tmp_path, bo105):
     path = tmp_path / "modes.nc"
-    write_dataset(natural_modes(BO105), path)
+    write_dataset(natural_modes(bo105), path)
     before = path.read_bytes()
     bad = xr.Dataset({"x": ("i", np.array([object(), object()]))})  # not storable
     with pytest.raises(Exception):  # noqa: B017 - whatever the backend raises

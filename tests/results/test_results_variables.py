@@ -13,11 +13,9 @@ from aeroelastic.results.variables import VARIABLES
 from aeroelastic.structure.devices import StiffnessSchedule
 from aeroelastic.structure.fe_convergence import fe_convergence
 from aeroelastic.structure.modes import natural_modes
-from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
 
-ROTOR = load_rotor("bo105")
-GLOSSARY = Path(__file__).resolve().parents[1] / "docs" / "glossary.md"
+GLOSSARY = Path(__file__).resolve().parents[2] / "docs" / "glossary.md"
 
 
 def assert_labelled_from_registry(ds, leading=()):
@@ -30,14 +28,15 @@ def assert_labelled_from_registry(ds, leading=()):
 
 
 @pytest.fixture(scope="module")
-def solutions():
+def solutions(bo105, quick_drees):
     flight = FlightCondition(0.35)
     schedule = StiffnessSchedule.from_amplitude_phase({"flap": {2: (0.05, 30.0)}})
-    baseline = solve(ROTOR, flight, "drees", settings=QUICK_SETTINGS)
-    return baseline, solve(ROTOR, flight, "drees", schedule, QUICK_SETTINGS)
+    # the session's solve(bo105, flight, "drees", settings=QUICK_SETTINGS)
+    baseline = quick_drees(0.35)
+    return baseline, solve(bo105, flight, "drees", schedule, QUICK_SETTINGS)
 
 
-def test_solution_variables_come_from_the_registry(solutions):
+def test_solution_variables_come_from_the_registry(solutions, bo105):
     baseline, scheduled = solutions
     for ds in solutions:
         assert_labelled_from_registry(ds)
@@ -45,21 +44,21 @@ def test_solution_variables_come_from_the_registry(solutions):
     assert all(size > 0 for size in baseline.sizes.values())
     assert "device_amplitude" not in baseline and "device_amplitude" in scheduled
     # the mode coordinate is the mode number in both the modes and the solution files
-    modes = natural_modes(ROTOR)
+    modes = natural_modes(bo105)
     assert baseline.mode.dtype == modes.mode.dtype and list(baseline.label) == list(modes.label)
 
 
-def test_control_and_modes_variables_come_from_the_registry():
+def test_control_and_modes_variables_come_from_the_registry(bo105):
     control = optimize_stiffness(
-        ROTOR,
+        bo105,
         FlightCondition(0.35),
         {"flap": [2]},
         iterations=1,
         settings=QUICK_SETTINGS,
     )
     assert_labelled_from_registry(control)
-    assert_labelled_from_registry(natural_modes(ROTOR))
-    assert_labelled_from_registry(fe_convergence(ROTOR, [5, 7]), leading=("n_elements",))
+    assert_labelled_from_registry(natural_modes(bo105))
+    assert_labelled_from_registry(fe_convergence(bo105, [5, 7]), leading=("n_elements",))
 
 
 def test_one_unit_per_variable():

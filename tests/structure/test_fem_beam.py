@@ -2,22 +2,18 @@
 
 import numpy as np
 import pytest
-import scipy.linalg
-from scipy.optimize import brentq
 
+from aeroelastic.reference.analytical import cantilever_roots, rotating_beam_frequencies
 from aeroelastic.structure.assembly import assemble_blade, interpolation_matrices
 from aeroelastic.structure.beam_element import element_matrices, hermite, lagrange_quadratic
 from aeroelastic.structure.mesh import BladeMesh, blade_mesh
 from aeroelastic.structure.modes import natural_modes
-from aeroelastic.structure.rotor import load_rotor
-
-BO105 = load_rotor("bo105")
 
 
-def uniform(e=0.0, flap=None, lag=None, torsion=None, km=None):
+def uniform(rotor, e=0.0, flap=None, lag=None, torsion=None, km=None):
     """A uniform blade without devices; the (zero) device node moved to the tip for any mesh."""
-    b = BO105.blade
-    return BO105.uniform_blade().with_changes(
+    b = rotor.blade
+    return rotor.uniform_blade().with_changes(
         main_rotor={"hub_offset_nd": e},
         devices={"location_nd": 1.0},
         flexure={"outer_radius_nd": 1.0},
@@ -32,52 +28,6 @@ def uniform(e=0.0, flap=None, lag=None, torsion=None, km=None):
 
 def kind_frequencies(ds, kind, n):
     return ds.frequency.values[ds.kind.values == kind][:n]
-
-
-def cantilever_roots(n):
-    """β_n L of a clamped-free beam: roots of 1 + cos x cosh x = 0."""
-    f = lambda x: 1.0 + np.cos(x) * np.cosh(x)  # noqa: E731
-    return np.array(
-        [brentq(f, (k - 0.5) * np.pi - 0.5, (k - 0.5) * np.pi + 0.5) for k in range(1, n + 1)]
-    )
-
-
-# ------------------------------------------------------------------ independent reference solver
-def _chebyshev(n):
-    """Chebyshev points x_j = cos(jπ/n) on [-1, 1] and the differentiation matrix (Trefethen)."""
-    x = np.cos(np.pi * np.arange(n + 1) / n)
-    c = np.r_[2.0, np.ones(n - 1), 2.0] * (-1.0) ** np.arange(n + 1)
-    dx = x[:, None] - x[None, :] + np.eye(n + 1)
-    d = np.outer(c, 1.0 / c) / dx
-    return d - np.diag(d.sum(axis=1)), x
-
-
-def collocation_bending(ei, e=0.0, lag=False, n=36, n_modes=4, spin=1.0):
-    """Rotating cantilever ODE EI w'''' − (T w')' [− w for lag] = ω² w, T = (1 − r²)/2, on [e, 1].
-
-    ``spin`` multiplies the centrifugal terms (0: the non-rotating beam). Spectral
-    collocation, independent of the finite elements (no shape functions, no weak
-    form); clamped at e (w = w' = 0), free at 1 (w'' = w''' = 0, since T(1) = 0).
-    """
-    d, x = _chebyshev(n)
-    r = e + (1.0 - e) * (x + 1.0) / 2.0
-    d = d * 2.0 / (1.0 - e)
-    d2 = d @ d
-    d3, d4 = d2 @ d, d2 @ d2
-    a = ei * d4 - spin * (np.diag(0.5 * (1 - r**2)) @ d2 - np.diag(r) @ d + lag * np.eye(n + 1))
-    b = np.eye(n + 1)
-    a[[0, 1, n - 1, n]] = d2[0], d3[0], d[n], np.eye(n + 1)[n]  # x_0 is the tip, x_n the root
-    b[[0, 1, n - 1, n]] = 0.0
-    ev = scipy.linalg.eig(a, b, right=False)
-    ev = np.sort(ev[np.isfinite(ev)].real)
-    return np.sqrt(ev[ev > 0][:n_modes])
-
-
-def test_collocation_reference_reproduces_exact_cantilever():
-    # The reference solver must itself be right: its non-rotating limit is (βL)² √EI
-    omega = collocation_bending(1.0, spin=0.0)
-    # 1e-6: spectral collocation with 36 points is accurate to ~1e-7 (round-off of D⁴)
-    np.testing.assert_allclose(omega, cantilever_roots(4) ** 2, rtol=1e-6)
 
 
 # ------------------------------------------------------------------ shape functions
@@ -106,8 +56,8 @@ def test_shape_functions_interpolate_nodal_values():
     np.testing.assert_allclose(dell @ [g(0), g(h / 2), g(h)], -2 + 8 * xs * h, atol=1e-12)
 
 
-def test_element_matrices_symmetric_and_mass_exact():
-    k, m = element_matrices(BO105, np.array([0.04, 0.2, 0.6, 1.0]))
+def test_element_matrices_symmetric_and_mass_exact(bo105):
+    k, m = element_matrices(bo105, np.array([0.04, 0.2, 0.6, 1.0]))
     # symmetry to round-off: the energies are quadratic forms
     np.testing.assert_allclose(k, np.swapaxes(k, 1, 2), atol=1e-14)
     np.testing.assert_allclose(m, np.swapaxes(m, 1, 2), atol=1e-16)
@@ -126,15 +76,15 @@ def test_element_matrices_symmetric_and_mass_exact():
 
 
 # ------------------------------------------------------------------ meshes
-def test_paper_mesh_five_elements():
-    nodes = blade_mesh(BO105, 5).nodes
+def test_paper_mesh_five_elements(bo105):
+    nodes = blade_mesh(bo105, 5).nodes
     # Sec. IV.B and docs/model.md §1: flexure element 0.04-0.20 R, then four equal elements
     np.testing.assert_allclose(nodes, [0.04, 0.2, 0.4, 0.6, 0.8, 1.0], atol=1e-15)
 
 
 @pytest.mark.parametrize("n", [5, 7, 9, 11, 13, 15, 17, 19])
-def test_meshes_keep_device_node_and_refine_toward_root(n):
-    mesh = blade_mesh(BO105, n)
+def test_meshes_keep_device_node_and_refine_toward_root(n, bo105):
+    mesh = blade_mesh(bo105, n)
     assert mesh.n_elements == n and mesh.n_dof == 6 * n
     assert np.isclose(mesh.nodes, 0.2, atol=1e-12).any()  # device node
     h = mesh.element_lengths
@@ -144,8 +94,8 @@ def test_meshes_keep_device_node_and_refine_toward_root(n):
         assert h[0] < 0.16 and outboard[0] < outboard[-1]
 
 
-def test_mesh_with_device_off_the_flexure_end():
-    rotor = BO105.with_changes(devices={"location_nd": 0.3})
+def test_mesh_with_device_off_the_flexure_end(bo105):
+    rotor = bo105.with_changes(devices={"location_nd": 0.3})
     mesh = blade_mesh(rotor, 6)
     assert np.isclose(mesh.nodes, 0.2).any() and np.isclose(mesh.nodes, 0.3).any()
     assert_mesh_dofs_consistent(mesh)
@@ -160,8 +110,8 @@ def assert_mesh_dofs_consistent(mesh):
 
 
 # ------------------------------------------------------------------ exact solutions
-def test_non_rotating_cantilever_exact_bending_and_torsion():
-    rotor = uniform()
+def test_non_rotating_cantilever_exact_bending_and_torsion(bo105):
+    rotor = uniform(bo105)
     ds = natural_modes(rotor, mesh=BladeMesh(np.linspace(0, 1, 21)), n_modes=None, rotating=False)
     b = rotor.blade
     roots = cantilever_roots(4)
@@ -179,8 +129,8 @@ def test_non_rotating_cantilever_exact_bending_and_torsion():
         np.testing.assert_allclose(kind_frequencies(ds, kind, 4), ref, rtol=1e-4, err_msg=kind)
 
 
-def test_frequency_error_converges_at_fourth_order():
-    rotor = uniform()
+def test_frequency_error_converges_at_fourth_order(bo105):
+    rotor = uniform(bo105)
     b = rotor.blade
     ref = cantilever_roots(3)[-1] ** 2 * np.sqrt(b.flap_stiffness_nd)
     ref_t = 2.5 * np.pi * np.sqrt(b.torsion_stiffness_nd) / b.polar_radius_of_gyration_nd
@@ -210,12 +160,12 @@ WRIGHT_FIRST_FLAP = {1: 3.6816, 2: 4.1373, 3: 4.7973, 4: 5.5850, 6: 7.3604, 8: 9
 
 
 @pytest.mark.parametrize("lam", sorted(WRIGHT_FIRST_FLAP))
-def test_rotating_uniform_cantilever_flap(lam):
+def test_rotating_uniform_cantilever_flap(lam, bo105):
     ei = 1.0 / lam**2  # EI / (m0 Ω² R⁴) with L = R, e = 0
-    rotor = uniform(flap=ei)
+    rotor = uniform(bo105, flap=ei)
     ds = natural_modes(rotor, mesh=BladeMesh(np.linspace(0, 1, 25)), n_modes=None)
     fe = kind_frequencies(ds, "flap", 3)
-    ref = collocation_bending(ei, n_modes=3)
+    ref = rotating_beam_frequencies(ei, n_modes=3)
     # 1.5e-5: 24 elements give at most 8e-6 on the third mode (h^4 error, measured over
     # λ = 1-12); the collocation reference is accurate to ~1e-7
     np.testing.assert_allclose(fe, ref, rtol=1e-5)
@@ -224,31 +174,31 @@ def test_rotating_uniform_cantilever_flap(lam):
     assert abs(fe[0] * lam - WRIGHT_FIRST_FLAP[lam]) < 7e-5
 
 
-def test_rotating_blade_with_hub_offset_flap_and_lag():
+def test_rotating_blade_with_hub_offset_flap_and_lag(bo105):
     # the BO-105 uniform blade with its 0.04 R offset: tension from the axis, span from e
-    b = BO105.blade
-    rotor = uniform(e=0.04)
+    b = bo105.blade
+    rotor = uniform(bo105, e=0.04)
     mesh = BladeMesh(np.linspace(0.04, 1.0, 25))
     ds = natural_modes(rotor, mesh=mesh, n_modes=None)
     for kind, ei, lag in (("flap", b.flap_stiffness_nd, False), ("lag", b.lag_stiffness_nd, True)):
-        ref = collocation_bending(ei, e=0.04, lag=lag)
+        ref = rotating_beam_frequencies(ei, e=0.04, lag=lag)
         # 4e-5: 24 elements leave an h^4 error of 2.8e-5 on the fourth mode
         np.testing.assert_allclose(kind_frequencies(ds, kind, 4), ref, rtol=4e-5, err_msg=kind)
 
 
-def test_lag_flap_relation_for_equal_stiffness():
+def test_lag_flap_relation_for_equal_stiffness(bo105):
     # equal flap and lag stiffness: the lag equation is the flap one minus m v², so
     # ω_lag² = ω_flap² − 1 (per rev) exactly, mode by mode
-    rotor = uniform(e=0.04, lag=BO105.blade.flap_stiffness_nd)
+    rotor = uniform(bo105, e=0.04, lag=bo105.blade.flap_stiffness_nd)
     ds = natural_modes(rotor, mesh=BladeMesh(np.linspace(0.04, 1.0, 13)), n_modes=None)
     flap = ds.frequency.values[ds.kind.values == "flap"]
     lag = ds.frequency.values[ds.kind.values == "lag"]
     np.testing.assert_allclose(lag**2 + 1.0, flap**2, rtol=1e-10)  # round-off of eigh
 
 
-def test_rotating_torsion_adds_propeller_moment():
+def test_rotating_torsion_adds_propeller_moment(bo105):
     # uniform blade, k_m1 = 0: ω_φ² = ω_φ,nonrot² + 1 (the propeller moment m k_m² Ω² φ)
-    rotor = uniform()
+    rotor = uniform(bo105)
     mesh = BladeMesh(np.linspace(0, 1, 11))
     rot = kind_frequencies(natural_modes(rotor, mesh=mesh, n_modes=None), "torsion", 3)
     still = kind_frequencies(
@@ -268,10 +218,10 @@ def test_rotating_torsion_adds_propeller_moment():
     )
 
 
-def test_pretwist_couples_flap_and_lag():
+def test_pretwist_couples_flap_and_lag(bo105):
     # docs/model.md §2: −8° linear structural pretwist moves lag 4 by about −0.7 %, others < 0.15 %
-    twisted = BO105.with_changes(blade={"structural_pretwist_deg": -8.0})
-    base = natural_modes(BO105)
+    twisted = bo105.with_changes(blade={"structural_pretwist_deg": -8.0})
+    base = natural_modes(bo105)
     tw = natural_modes(twisted)
     assert list(base.label.values) == list(tw.label.values)
     change = tw.frequency.values / base.frequency.values - 1
@@ -283,19 +233,19 @@ def test_pretwist_couples_flap_and_lag():
     assert tw.energy_fraction.sel(dof_kind="flap")[lag4] > 1e-3
     assert base.energy_fraction.sel(dof_kind="flap")[lag4] < 1e-12
     # the sign of the twist does not change frequencies (v -> −v symmetry)
-    pos = natural_modes(BO105.with_changes(blade={"structural_pretwist_deg": 8.0}))
+    pos = natural_modes(bo105.with_changes(blade={"structural_pretwist_deg": 8.0}))
     # θ(r) changes sign everywhere and only the coupling sin θ cos θ is odd: equal to round-off
     np.testing.assert_allclose(pos.frequency.values, tw.frequency.values, rtol=1e-9)
 
 
 # ------------------------------------------------------------------ devices, Eqs. (1)-(4)
-def test_device_stiffness_is_spring_energy_of_eq1():
-    model = assemble_blade(BO105, n_elements=5)
+def test_device_stiffness_is_spring_energy_of_eq1(bo105):
+    model = assemble_blade(bo105, n_elements=5)
     mesh = model.mesh
     rng = np.random.default_rng(1)
     x = rng.standard_normal(mesh.n_dof)
-    kbar = BO105.device_stiffness_nd
-    alpha, ed = BO105.device_geometry_nd["flap"]
+    kbar = bo105.device_stiffness_nd
+    alpha, ed = bo105.device_geometry_nd["flap"]
     w, wr = x[mesh.node_dof(0.2, "w")], x[mesh.node_dof(0.2, "w_r")]
     v, vr = x[mesh.node_dof(0.2, "v")], x[mesh.node_dof(0.2, "v_r")]
     phi = x[mesh.node_dof(0.2, "phi")]
@@ -308,8 +258,8 @@ def test_device_stiffness_is_spring_energy_of_eq1():
     assert np.allclose(model.stiffness, model.structural_stiffness + model.device_unit.sum(0))
 
 
-def test_interpolation_matrices_reproduce_nodal_values():
-    mesh = blade_mesh(BO105, 5)
+def test_interpolation_matrices_reproduce_nodal_values(bo105):
+    mesh = blade_mesh(bo105, 5)
     x = np.random.default_rng(2).standard_normal(mesh.n_dof)
     mats = interpolation_matrices(mesh, mesh.nodes)
     assert np.allclose(mats["w"][0] @ x, 0.0) and np.allclose(mats["w_r"][0] @ x, 0.0)  # clamped
@@ -320,12 +270,12 @@ def test_interpolation_matrices_reproduce_nodal_values():
         interpolation_matrices(mesh, [0.01])
 
 
-def test_mesh_bad_input():
+def test_mesh_bad_input(bo105):
     with pytest.raises(ValueError, match=r"n_elements = 1: need at least 2 elements"):
-        blade_mesh(BO105, 1)
+        blade_mesh(bo105, 1)
     with pytest.raises(ValueError, match=r"n_elements = 5.0: expected an integer"):
-        blade_mesh(BO105, 5.0)
+        blade_mesh(bo105, 5.0)
     with pytest.raises(ValueError, match=r"grading = 0: must be > 0"):
-        blade_mesh(BO105, 9, grading=0)
+        blade_mesh(bo105, 9, grading=0)
     with pytest.raises(ValueError, match=r"station r = 0.3 is not a free node"):
-        blade_mesh(BO105, 5).node_dof(0.3, "w")
+        blade_mesh(bo105, 5).node_dof(0.3, "w")

@@ -3,13 +3,11 @@
 import numpy as np
 import pytest
 
-from aeroelastic import StiffnessSchedule, load_rotor, modal_basis, natural_modes
+from aeroelastic import StiffnessSchedule, modal_basis, natural_modes
 from aeroelastic.app.paper import paper_tables
 from aeroelastic.structure.assembly import assemble_blade
 from aeroelastic.structure.fe_convergence import fe_convergence
 from aeroelastic.structure.modes import ModeSelectionError
-
-BO105 = load_rotor("bo105")
 
 # Table 1 of the paper (per rev), by kind
 TABLE1 = paper_tables()["table1"]["frequencies_per_rev"]
@@ -19,8 +17,8 @@ def by_kind(ds, kind):
     return ds.frequency.values[ds.kind.values == kind]
 
 
-def test_table1_frequencies_five_elements():
-    ds = natural_modes(BO105, n_elements=5)
+def test_table1_frequencies_five_elements(bo105):
+    ds = natural_modes(bo105, n_elements=5)
     assert sorted(ds.kind.values) == sorted(["flap"] * 4 + ["lag"] * 4 + ["torsion"] * 2)
     # the tolerances: 0.5 % flap and lag, 1.5 % torsion (k_m is not in Table 1 and was
     # fitted to the first torsion mode, docs/model.md §2)
@@ -33,8 +31,8 @@ def test_table1_frequencies_five_elements():
     np.testing.assert_allclose(by_kind(ds, "torsion"), [4.590, 13.68], atol=6e-3)
 
 
-def test_dataset_is_labelled():
-    ds = natural_modes(BO105, r=np.linspace(0.04, 1.0, 9))
+def test_dataset_is_labelled(bo105):
+    ds = natural_modes(bo105, r=np.linspace(0.04, 1.0, 9))
     for name in list(ds.variables):
         assert {"units", "long_name"} <= set(ds[name].attrs), name
     assert ds.frequency.attrs["units"] == "1/rev"
@@ -47,43 +45,43 @@ def test_dataset_is_labelled():
     for m in range(10):
         assert tip[str(ds.kind[m].values)].isel(mode=m, r=-1) > 0
     with pytest.raises(ValueError, match="n_modes = 31"):
-        natural_modes(BO105, n_modes=31)
+        natural_modes(bo105, n_modes=31)
 
 
 @pytest.mark.parametrize("n", [5, 19])
-def test_matrix_properties(n):
-    model = assemble_blade(BO105, n_elements=n)
+def test_matrix_properties(n, bo105):
+    model = assemble_blade(bo105, n_elements=n)
     k, m = model.stiffness, model.mass
     # symmetric to round-off, positive definite (Cholesky succeeds)
     np.testing.assert_allclose(k, k.T, atol=1e-13 * np.abs(k).max())
     np.testing.assert_allclose(m, m.T, atol=1e-16)
     np.linalg.cholesky(k)
     np.linalg.cholesky(m)
-    basis = modal_basis(BO105, mesh=model.mesh)
+    basis = modal_basis(bo105, mesh=model.mesh)
     # mass-normalised and orthogonal; Φᵀ K Φ = diag(ω²): round-off of eigh (1e-10)
     np.testing.assert_allclose(basis.modal_mass, np.eye(10), atol=1e-10)
     np.testing.assert_allclose(basis.modal_stiffness, np.diag(basis.frequency**2), atol=1e-8)
 
 
-def test_modal_basis_selects_counts_per_kind():
-    basis = modal_basis(BO105)
+def test_modal_basis_selects_counts_per_kind(bo105):
+    basis = modal_basis(bo105)
     assert basis.kind.count("flap") == 4 and basis.kind.count("lag") == 4
     assert basis.kind.count("torsion") == 2
     assert basis.shapes.shape == (30, 10)  # Sec. IV.B: 30 DOF with five elements
-    small = modal_basis(BO105, counts={"flap": 2, "lag": 2, "torsion": 2})  # Appendix basis
+    small = modal_basis(bo105, counts={"flap": 2, "lag": 2, "torsion": 2})  # Appendix basis
     assert small.label == ("lag 1", "flap 1", "flap 2", "lag 2", "torsion 1", "torsion 2")
-    big = modal_basis(BO105, counts={"flap": 5})
+    big = modal_basis(bo105, counts={"flap": 5})
     assert big.label[-1] == "flap 5" and big.n_modes == 5
     with pytest.raises(
         ModeSelectionError, match=r"counts\['flap'\] = 11: the 5-element model has only 10"
     ):
-        modal_basis(BO105, counts={"flap": 11})
+        modal_basis(bo105, counts={"flap": 11})
     with pytest.raises(ModeSelectionError, match="unknown kind"):
-        modal_basis(BO105, counts={"pitch": 1})
+        modal_basis(bo105, counts={"pitch": 1})
 
 
-def test_device_projection_and_periodic_stiffness():
-    basis = modal_basis(BO105)
+def test_device_projection_and_periodic_stiffness(bo105):
+    basis = modal_basis(bo105)
     model = basis.model
     phi = basis.shapes
     # G_d = Φᵀ K_d^unit Φ; the flap device acts on flap modes only (no flap-lag coupling at θ = 0)
@@ -134,11 +132,11 @@ def test_schedule_matches_eq5():
         StiffnessSchedule.from_amplitude_phase({"pitch": {2: (0.1, 0.0)}})
 
 
-def test_shapes_at_matches_dataset_and_derivatives():
-    basis = modal_basis(BO105)
+def test_shapes_at_matches_dataset_and_derivatives(bo105):
+    basis = modal_basis(bo105)
     r = np.linspace(0.04, 1.0, 97)
     s = basis.shapes_at(r)
-    ds = natural_modes(BO105, r=r)
+    ds = natural_modes(bo105, r=r)
     order = [list(ds.label.values).index(lab) for lab in basis.label]
     np.testing.assert_allclose(s.w, ds.w.values[order].T, atol=1e-14)
     np.testing.assert_allclose(s.phi, ds.phi.values[order].T, atol=1e-14)
@@ -156,7 +154,7 @@ def test_shapes_at_matches_dataset_and_derivatives():
         np.testing.assert_allclose(getattr(at, slope), fd, atol=1e-7 * scale, err_msg=slope)
 
 
-def test_device_stiffness_raises_frequencies_monotonically():
+def test_device_stiffness_raises_frequencies_monotonically(bo105):
     scales = [0.0, 0.5, 1.0, 2.0, 4.0]
     for d, kind in enumerate(("flap", "lag", "torsion")):
         factors = [1.0, 1.0, 1.0]
@@ -164,7 +162,7 @@ def test_device_stiffness_raises_frequencies_monotonically():
         for s in scales:
             factors[d] = s
             freqs.append(
-                by_kind(natural_modes(BO105.scaled_devices(*factors), n_modes=None), kind)[:4]
+                by_kind(natural_modes(bo105.scaled_devices(*factors), n_modes=None), kind)[:4]
             )
         freqs = np.array(freqs)
         # Rayleigh: adding a positive semi-definite stiffness cannot lower any eigenvalue; the
@@ -173,13 +171,13 @@ def test_device_stiffness_raises_frequencies_monotonically():
         assert np.all(np.diff(freqs[:, 0]) > 0), kind
 
 
-def test_softened_flexure_without_devices_lowers_frequencies():
-    base = natural_modes(BO105)
-    soft = natural_modes(BO105.scaled_devices(0.0, 0.0, 0.0))
+def test_softened_flexure_without_devices_lowers_frequencies(bo105):
+    base = natural_modes(bo105)
+    soft = natural_modes(bo105.scaled_devices(0.0, 0.0, 0.0))
     assert list(base.label.values) == list(soft.label.values)
     # the devices restore what the 70 % flexure removes: without them every mode is lower
     assert np.all(soft.frequency.values < base.frequency.values)
-    uniform = natural_modes(BO105.uniform_blade(), n_elements=19)
+    uniform = natural_modes(bo105.uniform_blade(), n_elements=19)
     # docs/model.md §1: the uniform blade (no softening, no devices) gives nearly Table 1 (its
     # figures are converged ones: test_fem_beam's collocation gives the same); 1e-4 covers their
     # five printed digits and the 19-element error of the fourth modes (~7e-5)
@@ -188,22 +186,22 @@ def test_softened_flexure_without_devices_lowers_frequencies():
     )
     np.testing.assert_allclose(by_kind(uniform, "lag"), [0.7500, 4.3700, 11.035, 20.889], rtol=1e-4)
     # ... while the softened flexure alone is below both
-    uniform5 = natural_modes(BO105.uniform_blade())
+    uniform5 = natural_modes(bo105.uniform_blade())
     assert np.all(soft.frequency.values < uniform5.frequency.values)
 
 
-def test_twice_torsion_device_raises_torsion_frequency():
+def test_twice_torsion_device_raises_torsion_frequency(bo105):
     # Table 5c's rotor: 2 K̄_φ stiffens torsion only
-    base = natural_modes(BO105)
-    double = natural_modes(BO105.scaled_devices(torsion=2.0))
+    base = natural_modes(bo105)
+    double = natural_modes(bo105.scaled_devices(torsion=2.0))
     change = double.frequency.values / base.frequency.values - 1
     torsion = base.kind.values == "torsion"
     # the others are untouched up to the round-off of eigh (1e-10)
     assert np.all(change[torsion] > 1e-3) and np.all(np.abs(change[~torsion]) < 1e-10)
 
 
-def test_fe_convergence_5_to_19_elements():
-    ds = fe_convergence(BO105)
+def test_fe_convergence_5_to_19_elements(bo105):
+    ds = fe_convergence(bo105)
     assert list(ds.n_elements.values) == [5, 7, 9, 11, 13, 15, 17, 19]
     assert ds.frequency.dims == ("n_elements", "mode") and ds.w.dims == ("n_elements", "mode", "r")
     # Sec. IV.B, Fig. 5: the first ten frequencies change by less than 1.5 % from 5 to 19 elements

@@ -8,6 +8,7 @@ import pytest
 import xarray as xr
 
 from aeroelastic.aero.momentum import glauert_induced_inflow
+from aeroelastic.reference.analytical import glauert_inflow_fixed_point
 from wake import WakeConvergenceError, WakeInputError, WakeSettings, solve_wake
 from wake.blade_vortices import span_edges
 from wake.lattice import landgrebe_coefficients, landgrebe_trajectory
@@ -36,14 +37,6 @@ def disk_mean(lam, r_min=None, r_max=None):
     part = lam.sel(r=slice(r_min, r_max))
     r = part["r"]
     return float((part * r).mean("psi_blade").integrate("r") / ((r[-1] ** 2 - r[0] ** 2) / 2))
-
-
-def momentum_inflow(ct, mu, alpha):
-    """Glauert's λ_i = C_T/(2√(μ² + (λ_i + μ tan α)²)) by plain fixed-point iteration."""
-    lam = np.sqrt(ct / 2)
-    for _ in range(500):
-        lam = 0.5 * lam + 0.5 * ct / (2 * np.hypot(mu, lam + mu * np.tan(alpha)))
-    return lam
 
 
 def forward_flight(dpsi=10.0, turns=3):
@@ -128,7 +121,7 @@ def test_forward_flight_mean_inflow_against_glauert(cruise):
     # Glauert's momentum theory gives the mean λ_i of a uniformly loaded disk: within 10 % over
     # the whole disk (discrete blades and tip vortices; measured +7.7 %) and away from the root
     # vortex and the tip region, 0.25 ≤ r ≤ 0.8 (measured −2.6 %).
-    glauert = momentum_inflow(CT_FF, MU, ALPHA)
+    glauert = glauert_inflow_fixed_point(CT_FF, MU, ALPHA)
     assert cruise.attrs["momentum_inflow"] == pytest.approx(glauert, rel=1e-9)
     assert disk_mean(cruise.lambda_induced) == pytest.approx(glauert, rel=0.10)
     assert disk_mean(cruise.lambda_induced, 0.25, 0.8) == pytest.approx(glauert, rel=0.10)
@@ -143,7 +136,7 @@ def test_forward_flight_fore_aft_gradient_against_linear_models(cruise):
     basis = np.stack([np.ones(r.size), (r * np.cos(psi)).ravel(), (r * np.sin(psi)).ravel()], 1)
     weight = np.sqrt(r.ravel())  # area weighting of the least-squares fit
     coef = np.linalg.lstsq(basis * weight[:, None], lam.values.ravel() * weight, rcond=None)[0]
-    glauert = momentum_inflow(CT_FF, MU, ALPHA)
+    glauert = glauert_inflow_fixed_point(CT_FF, MU, ALPHA)
     chi = np.arctan(MU / (glauert + MU * np.tan(ALPHA)))
     drees = 4 / 3 * (1 - np.cos(chi) - 1.8 * MU**2) / np.sin(chi)
     k_x = coef[1] / coef[0]
