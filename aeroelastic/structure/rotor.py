@@ -64,7 +64,7 @@ class MainRotor:
 
     n_blades: int = _key("1", "number of blades", 2, 12, kind=int)
     radius_ft: float = _key(
-        "ft", "rotor radius R", 0.0, 200.0, lo_open=True, why="over 3 x the largest built, 57 ft"
+        "ft", "rotor radius R", 0.1, 200.0, why="a model rotor to 3 x the largest built, 57 ft"
     )
     omega_rad_s: float = _key(
         "rad/s", "rotor speed Omega", 0.0, 2000.0, lo_open=True, why="model rotors turn below 300"
@@ -131,7 +131,11 @@ class Blade:
         why="1e4 x the BO-105's: a rigid blade long before",
     )
     polar_radius_of_gyration_nd: float = _key(
-        "R", "polar mass radius of gyration k_m", 0.0, 0.2, lo_open=True
+        "R",
+        "polar mass radius of gyration k_m",
+        1e-4,
+        0.2,
+        why="the torsion inertia: k_m -> 0 makes the mass matrix singular",
     )
     flatwise_radius_of_gyration_nd: float = _key(
         "R", "mass radius of gyration k_m1 about the chord line (k_m2^2 = k_m^2 - k_m1^2)", 0.0, 0.2

@@ -49,7 +49,7 @@ _DELETE = object()
             "main_rotor",
             "radius_ft",
             0.0,
-            r"radius_ft = 0.0 ft: outside the allowed range \(0, 200\] \(over 3 x the largest",
+            r"radius_ft = 0.0 ft: outside the allowed range \[0.1, 200\] \(a model rotor to 3 x",
         ),
         ("main_rotor", "radius_ft", -16.2, r"radius_ft = -16.2 ft: outside the allowed range"),
         ("blade", "chord_nd", -0.08, r"chord_nd = -0.08 R: outside the allowed range \(0, 0.5\]"),
