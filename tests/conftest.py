@@ -3,7 +3,8 @@
 ``bo105``: the packaged rotor (frozen dataclasses: safe to share). ``quick_drees``: the quick
 trimmed Drees baseline by advance ratio, for tests that inspect a baseline solution without
 depending on its settings. ``trimmed_035``: the default-settings Drees trim at μ = 0.35 with its
-problem and blade model (the paper's Appendix case). ``quick_reproduce``: one
+problem and blade model (the paper's Appendix case). ``spawn_pool``: two spawn workers for the
+tests that need cases run in other processes. ``quick_reproduce``: one
 ``rotorvib reproduce --quick --inflow drees`` run for the whole session, shared by the pytest-xdist
 workers through a file lock (about 80 s; its tests and the notebooks' use it).
 
@@ -24,6 +25,7 @@ import pytest
 from filelock import FileLock
 
 from aeroelastic.app.studies.cases import QUICK_SETTINGS
+from aeroelastic.executor import local_pool
 from aeroelastic.flight import FlightCondition
 from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import build_problem, solve
@@ -57,6 +59,15 @@ def trimmed_035(bo105):
     problem, blade, _ = build_problem(bo105, FlightCondition(mu=0.35))
     state, history = problem.solve()
     return problem, blade, state, history
+
+
+@pytest.fixture(scope="session")
+def spawn_pool():
+    """Two local spawn workers (``local_pool(2)``) for the tests that run cases in other
+    processes without testing the pool itself: one start-up per test process, not one per
+    module or test. A test that breaks its pool (or checks its shutdown) makes its own."""
+    with local_pool(2) as pool:
+        yield pool
 
 
 def _reproduce_quick(out):

@@ -28,7 +28,6 @@ from aeroelastic.app.studies import (
 from aeroelastic.app.studies.cases import PERTURBATION, QUICK_ITERATIONS, stack
 from aeroelastic.app.studies.convergence import CONVERGENCE_MODES
 from aeroelastic.control.optimize import optimize_stiffness
-from aeroelastic.executor import local_pool
 from aeroelastic.flight import FlightCondition, SolverSettings
 from aeroelastic.results.netcdf_io import read_dataset, write_dataset
 from aeroelastic.structure.devices import StiffnessSchedule
@@ -51,10 +50,9 @@ def results(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def pool():
-    """Two spawn workers shared by the module's studies (one start-up, not one per study)."""
-    with local_pool(2) as executor:
-        yield executor
+def pool(spawn_pool):
+    """Two spawn workers shared by the module's studies (the session's: one start-up)."""
+    return spawn_pool
 
 
 @pytest.fixture(scope="module")

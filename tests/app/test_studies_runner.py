@@ -165,7 +165,7 @@ def test_bad_cases_are_refused():
     assert canonical(np.float64(0.1)) == 0.1 and canonical((1, np.arange(2))) == [1, [0, 1]]
 
 
-def test_parallel_solves_in_two_spawn_workers_equal_serial(tmp_path, bo105):
+def test_parallel_solves_in_two_spawn_workers_equal_serial(tmp_path, bo105, spawn_pool):
     rotor = bo105
     cases = [
         Case(
@@ -180,8 +180,7 @@ def test_parallel_solves_in_two_spawn_workers_equal_serial(tmp_path, bo105):
         )
         for mu in (0.3, 0.35)
     ]
-    with local_pool(2) as pool:
-        parallel = run_study("solves", cases, tmp_path, executor=pool)
+    parallel = run_study("solves", cases, tmp_path, executor=spawn_pool)
     serial = run_study("solves", cases, None, executor=SERIAL)
     # run in the pool's processes (which worker takes which case is the pool's choice: one
     # worker may take both if the other starts late, so only "not here" is asserted)

@@ -7,7 +7,7 @@ from aeroelastic.control.dataset import BOUND_SAMPLES
 from aeroelastic.control.inputs import ControlInputs
 from aeroelastic.control.optimize import hub_outputs, optimize_stiffness
 from aeroelastic.errors import InputError
-from aeroelastic.executor import SerialExecutor, local_pool
+from aeroelastic.executor import SerialExecutor
 from aeroelastic.flight import FlightCondition, SolverSettings
 from aeroelastic.results.netcdf_io import read_dataset, write_dataset
 from aeroelastic.structure.devices import StiffnessSchedule
@@ -134,10 +134,9 @@ def test_bounded_mode_keeps_K_within_bounds_at_every_azimuth(optimize, flap_one_
 
 
 @pytest.mark.xdist_group("control_optimize")  # shares the module's optima
-def test_process_pool_gives_the_same_result_as_serial(optimize, flap_one_update):
+def test_process_pool_gives_the_same_result_as_serial(optimize, flap_one_update, spawn_pool):
     serial = flap_one_update
-    with local_pool(2) as pool:
-        pooled = optimize(inputs=FLAP, iterations=1, executor=pool)
+    pooled = optimize(inputs=FLAP, iterations=1, executor=spawn_pool)
     # the same deterministic solutions, computed in other processes
     assert np.allclose(pooled.T.values, serial.T.values, rtol=1e-12, atol=0.0)
     assert np.allclose(pooled.u_optimal.values, serial.u_optimal.values, rtol=1e-12, atol=0.0)

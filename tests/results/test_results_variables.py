@@ -48,13 +48,14 @@ def test_solution_variables_come_from_the_registry(solutions, bo105):
     assert baseline.mode.dtype == modes.mode.dtype and list(baseline.label) == list(modes.label)
 
 
-def test_control_and_modes_variables_come_from_the_registry(bo105):
+def test_control_and_modes_variables_come_from_the_registry(bo105, spawn_pool):
     control = optimize_stiffness(
         bo105,
         FlightCondition(0.35),
         {"flap": [2]},
         iterations=1,
         settings=QUICK_SETTINGS,
+        executor=spawn_pool,  # the default, a local spawn pool: the session's
     )
     assert_labelled_from_registry(control)
     assert_labelled_from_registry(natural_modes(bo105))
