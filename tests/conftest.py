@@ -8,27 +8,39 @@ tests that need cases run in other processes. ``quick_reproduce``: one
 ``rotorvib reproduce --quick --inflow drees`` run for the whole session, shared by the pytest-xdist
 workers through a file lock (about 80 s; its tests and the notebooks' use it).
 
-Session fixtures are computed once per worker process; the xdist groups of the end-to-end
-modules (``reproduce``, ``free_wake``, ``studies``) keep the tests that share module state on
-one worker, so that each is computed once per run under ``make test`` (``--dist loadgroup``).
+Session and module fixtures are computed once per pytest-xdist worker process (only
+``quick_reproduce`` is shared across them). Under ``make test`` (``--dist loadgroup``) the
+tests that share expensive module state carry one ``xdist_group`` so that one worker computes
+it once: ``reproduce`` (the quick run's tests and the notebooks), ``free_wake``, ``studies``,
+``control_optimize`` and ``dask``. The scheduler hands out the largest groups first.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-from filelock import FileLock
+# One BLAS thread per process, set before NumPy loads (here, in the pytest-xdist workers, and
+# inherited by every process the tests start: spawn pools, rotorvib, notebook kernels, dask
+# workers). The suite keeps three to six processes busy on two cores, and an OpenBLAS thread
+# spins while it waits for a core that another process needs: with the default (a thread per
+# core) the suite used a third more CPU time (user 334 s against 254 s) and ran 179 s instead
+# of 137 s. Its matrices are small (tens to a few hundred rows). Set a variable to override.
+for _variable in ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
 
-from aeroelastic.app.studies.cases import QUICK_SETTINGS
-from aeroelastic.executor import local_pool
-from aeroelastic.flight import FlightCondition
-from aeroelastic.structure.rotor import load_rotor
-from aeroelastic.trim.solve import build_problem, solve
+import pytest  # noqa: E402
+from filelock import FileLock  # noqa: E402
+
+from aeroelastic.app.studies.cases import QUICK_SETTINGS  # noqa: E402
+from aeroelastic.executor import local_pool  # noqa: E402
+from aeroelastic.flight import FlightCondition  # noqa: E402
+from aeroelastic.structure.rotor import load_rotor  # noqa: E402
+from aeroelastic.trim.solve import build_problem, solve  # noqa: E402
 
 
 @pytest.fixture(scope="session")

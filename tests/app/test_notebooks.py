@@ -1,5 +1,6 @@
 """The study notebooks: committed as their builder writes them (no outputs), and each runs in
-quick mode with Drees inflow, drawing its figures and tables (about 2 min for all seven)."""
+quick mode with Drees inflow, drawing its figures and tables (about 35 s for all seven: they load
+the cases of the session's quick reproduce run, see ``results_dir``)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
 """``rotorvib reproduce``: the quick Drees run writes every study's dataset, figures and a report
 that puts our numbers beside the paper's; a rerun resumes; a failing study is reported as failed
-(about 100 s, most of it the quick studies)."""
+(the quick run is the session's ``quick_reproduce`` of tests/conftest.py, about 50 s; the rerun
+about 10 s)."""
 
 from __future__ import annotations
 
