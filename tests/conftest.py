@@ -6,7 +6,7 @@ depending on its settings. ``trimmed_035``: the default-settings Drees trim at Î
 problem and blade model (the paper's Appendix case). ``spawn_pool``: two spawn workers for the
 tests that need cases run in other processes. ``quick_reproduce``: one
 ``rotorvib reproduce --quick --inflow drees`` run for the whole session, shared by the pytest-xdist
-workers through a file lock (about 80 s; its tests and the notebooks' use it).
+workers through a file lock (about 50 s; its tests and the notebooks' use it).
 
 Session and module fixtures are computed once per pytest-xdist worker process (only
 ``quick_reproduce`` is shared across them). Under ``make test`` (``--dist loadgroup``) the
