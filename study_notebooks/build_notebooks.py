@@ -1,7 +1,7 @@
 """Write the study notebooks 01–07 (one per study of the paper's Sec. IV), without outputs.
 
 Run ``.venv/bin/python study_notebooks/build_notebooks.py`` after changing this file; the
-notebooks are generated, not edited by hand (``tests/test_notebooks.py`` checks that the
+notebooks are generated, not edited by hand (``tests/app/test_notebooks.py`` checks that the
 committed ones are what this script writes). Every computation, figure and table comes from
 :mod:`aeroelastic.app.reproduce` (``STUDIES``), the same code as ``rotorvib reproduce``; the
 notebooks add the paper's context and the reasons for the differences.

@@ -13,8 +13,11 @@ import copy
 import io
 import itertools
 import math
+import os
 import random
+import shutil
 import signal
+import tempfile
 
 from aeroelastic.app import cli
 from aeroelastic.errors import InputError
@@ -136,6 +139,8 @@ def cli_outcome(argv):
     Call inside :func:`stand_ins`. "refused" is exit status 2 with one line on stderr.
     """
     err = io.StringIO()
+    here = os.getcwd()
+    os.chdir(tempfile.mkdtemp(prefix="rotorvib-fuzz-"))  # what a command writes lands there
     previous = signal.signal(signal.SIGALRM, _hang)
     signal.alarm(HANG_SECONDS)
     try:
@@ -152,6 +157,8 @@ def cli_outcome(argv):
     finally:
         signal.alarm(0)
         signal.signal(signal.SIGALRM, previous)
+        shutil.rmtree(os.getcwd(), ignore_errors=True)
+        os.chdir(here)
     if status == 2:
         lines = [line for line in err.getvalue().splitlines() if not line.startswith(" ")]
         return "refused" if "Traceback" not in err.getvalue() and lines else "crash: no message"

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 NOTEBOOK_DIR = Path(__file__).resolve().parents[2] / "study_notebooks"
 _spec = importlib.util.spec_from_file_location(
@@ -60,15 +59,10 @@ def results_dir(tmp_path_factory, quick_reproduce):
 @pytest.mark.xdist_group("reproduce")  # with the run whose cases it loads
 @pytest.mark.parametrize("stem", STEMS)
 def test_notebook_runs_in_quick_mode(stem, results_dir):
-    nb = nbformat.read(NOTEBOOK_DIR / f"{stem}.ipynb", as_version=4)
-    at = next(i for i, c in enumerate(nb.cells) if "parameters" in c.metadata.get("tags", []))
-    # injected after the parameters cell, as papermill does
-    injected = f'QUICK = True\nINFLOW = "drees"\nRESULTS_DIR = {str(results_dir)!r}'
-    nb.cells.insert(at + 1, nbformat.v4.new_code_cell(injected))
     start = time.perf_counter()
-    NotebookClient(
-        nb, timeout=240, kernel_name="python3", resources={"metadata": {"path": str(results_dir)}}
-    ).execute()  # raises CellExecutionError on any failing cell
+    # the parameters injected after the tagged cell, as papermill does (and make notebooks);
+    # raises CellExecutionError on any failing cell
+    nb = build_notebooks.execute(stem, results_dir, quick=True, inflow="drees", timeout=240)
     print(f"{stem}: {time.perf_counter() - start:.1f} s")
     code = [c for c in nb.cells if c.cell_type == "code"]
     for cell in code:
