@@ -544,14 +544,9 @@ def _check_value(section, key, value, meta):
     too_low = lo is not None and (value <= lo if meta["lo_open"] else value < lo)
     too_high = hi is not None and (value >= hi if meta["hi_open"] else value > hi)
     if too_low or too_high:
-        left = "(" if meta["lo_open"] or lo is None else "["
-        right = ")" if meta["hi_open"] or hi is None else "]"
-        lo_s = "-inf" if lo is None else f"{lo:g}"
-        hi_s = "inf" if hi is None else f"{hi:g}"
         why = f" ({meta['why']})" if meta["why"] else ""
         raise RotorConfigError(
-            f"{where} = {value!r} {meta['unit']}: "
-            f"outside the allowed range {left}{lo_s}, {hi_s}{right}{why}"
+            f"{where} = {value!r} {meta['unit']}: outside the allowed range {_span(meta)}{why}"
         )
     return value
 
@@ -713,15 +708,19 @@ def load_rotor(name_or_path="bo105"):
     return rotor_from_dict(read_toml(path, RotorConfigError, "rotor file"), source=str(path))
 
 
-def _allowed(meta):
-    """A key's allowed values as the docs write them: "(0, 200]", "integer [2, 12]"."""
+def _span(meta):
+    """A key's allowed interval as the errors and the docs write it: "(0, 200]"."""
     lo, hi = meta["lo"], meta["hi"]
     left = "(" if meta["lo_open"] or lo is None else "["
     right = ")" if meta["hi_open"] or hi is None else "]"
-    span = (
+    return (
         f"{left}{'-inf' if lo is None else f'{lo:g}'}, {'inf' if hi is None else f'{hi:g}'}{right}"
     )
-    return ("integer " if meta["kind"] is int else "") + span
+
+
+def _allowed(meta):
+    """A key's allowed values in the docs: "(0, 200]", "integer [2, 12]"."""
+    return ("integer " if meta["kind"] is int else "") + _span(meta)
 
 
 def key_tables_markdown():
