@@ -6,6 +6,8 @@ Worker processes initialise lazily on their first kernel call (use the ``spawn``
 a forked child of an initialised Taichi process is not safe).
 """
 
+import contextlib
+import io
 import os
 import threading
 
@@ -28,12 +30,17 @@ def ensure_taichi():
         return ti
     with _lock:
         if not _initialised:
-            ti.init(
-                arch=ti.cpu,
-                default_fp=ti.f64,
-                default_ip=ti.i32,
-                offline_cache=True,
-                log_level=os.environ.get("ROTORVIB_TAICHI_LOG", "warn"),
-            )
+            # ti.init prints "[Taichi] Starting on arch=x64" in every process (each pool worker
+            # too): kept out of the user's terminal unless Taichi's log is asked for
+            level = os.environ.get("ROTORVIB_TAICHI_LOG", "warn")
+            quiet = level.lower() in ("warn", "error", "critical")
+            with contextlib.redirect_stdout(io.StringIO()) if quiet else contextlib.nullcontext():
+                ti.init(
+                    arch=ti.cpu,
+                    default_fp=ti.f64,
+                    default_ip=ti.i32,
+                    offline_cache=True,
+                    log_level=level,
+                )
             _initialised = True
     return ti

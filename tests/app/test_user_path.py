@@ -127,3 +127,10 @@ def test_table_2b_columns_have_units(quick_reproduce):
     out, _ = quick_reproduce
     frame = table2b_root_loads(read_dataset(out / "baseline.nc"))
     assert all("[" in c for c in frame.columns)
+
+
+def test_taichi_starts_without_printing():
+    # its version banner on import and its "Starting on arch" line at init, in every process
+    code = "from wake.taichi_runtime import ensure_taichi; ensure_taichi()"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert "[Taichi]" not in run.stdout + run.stderr
