@@ -160,14 +160,16 @@ def _modes_table(ds, rotor):
     return "\n".join(lines)
 
 
-#: Most modes of one kind: more than the default 5-element mesh has of any kind.
-MAX_MODES_PER_KIND = 20
-
-
 def _modes_counts(text):
     """Parse "flap=4,lag=4,torsion=2" into mode counts; a kind not listed keeps the paper's
-    count (4 flap, 4 lag, 2 torsion)."""
-    from aeroelastic.structure.modes import PAPER_MODE_COUNTS
+    count (4 flap, 4 lag, 2 torsion). The counts are checked as every modal basis checks them
+    (:func:`aeroelastic.structure.modes.check_mode_counts`); whether the mesh has that many
+    modes, when it is built."""
+    from aeroelastic.structure.modes import (
+        PAPER_MODE_COUNTS,
+        ModeSelectionError,
+        check_mode_counts,
+    )
 
     try:
         pairs = [(k.strip(), int(v)) for k, v in (item.split("=") for item in text.split(","))]
@@ -175,22 +177,13 @@ def _modes_counts(text):
         raise argparse.ArgumentTypeError(
             f"{text!r}: expected kind=count pairs, e.g. flap=4,lag=4,torsion=2"
         ) from None
-    kinds = [k for k, _ in pairs]
-    unknown = sorted(set(kinds) - set(PAPER_MODE_COUNTS))
-    if unknown:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: unknown kind(s) {unknown}; allowed {sorted(PAPER_MODE_COUNTS)}"
-        )
-    if len(set(kinds)) != len(kinds):
+    if len({k for k, _ in pairs}) != len(pairs):
         raise argparse.ArgumentTypeError(f"{text!r}: each kind once")
-    bad = [f"{k}={n}" for k, n in pairs if not 0 <= n <= MAX_MODES_PER_KIND]
-    if bad:
-        raise argparse.ArgumentTypeError(
-            f"{text!r}: {', '.join(bad)}: counts must be in [0, {MAX_MODES_PER_KIND}]"
-        )
     counts = {**PAPER_MODE_COUNTS, **dict(pairs)}
-    if not any(counts.values()):
-        raise argparse.ArgumentTypeError(f"{text!r}: select at least one mode")
+    try:
+        check_mode_counts(counts)
+    except ModeSelectionError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}") from None
     return counts
 
 
@@ -574,7 +567,8 @@ def reproduce_command(parser):
     )
 
     def run(args):
-        from aeroelastic.app.reproduce import inflow_note, reproduce
+        from aeroelastic.app.paper import inflow_note
+        from aeroelastic.app.reproduce import reproduce
 
         _check_output_dir(parser, "--out", args.out)
         names = None if args.studies is None else _distinct_names("--studies", args.studies)

@@ -57,3 +57,27 @@ def paper_hub_vibration(mu, inflow):
             "Mz0_ftlb": t["M0_ftlb"],
         }
     return None
+
+
+#: The inflow model of the paper's Sec. IV.C (Tables 2–7, Figs. 9–18).
+PAPER_INFLOW = "free-wake"
+
+
+def inflow_note(inflow, fixed=None):
+    """One line that says which inflow model a result used, and whether it is the paper's.
+
+    Parameters
+    ----------
+    inflow : str
+        The model asked for.
+    fixed : str, optional
+        The model a study always uses (the paper's own Drees cases of Sec. IV.B), or
+        ``"none"`` for a structural study.
+    """
+    if fixed == "none":
+        return "no inflow: structural dynamics only"
+    if fixed is not None:
+        return f"{fixed.capitalize()} inflow, as the paper's Sec. IV.B (fixed for this study)"
+    if inflow == PAPER_INFLOW:
+        return "free-wake inflow, as the paper's Sec. IV.C"
+    return f"{inflow.capitalize()} inflow stand-in for the paper's free wake"

@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
+from aeroelastic.app.paper import inflow_note
+
 #: Colours of the uncontrolled and controlled rotor, and of the paper's values.
 BASELINE, CONTROLLED, PAPER = "tab:blue", "tab:orange", "0.55"
 
@@ -41,15 +43,15 @@ def case_name(case):
 def caveat(ds):
     """What a figure must carry when it leaves the report: μ and the inflow model.
 
-    "μ = 0.3, Drees inflow (stand-in for the paper's free wake)"; empty for a structural study.
+    "μ = 0.3, Drees inflow stand-in for the paper's free wake" (:func:`inflow_note`; the Sec.
+    IV.B studies, Drees in the paper too, say so by their ``paper_inflow_model``); empty for
+    a structural study.
     """
     inflow = ds.attrs.get("inflow_model")
     if inflow is None:
         return ""
-    note = "the paper's" if inflow == "free-wake" else "stand-in for the paper's free wake"
-    inflow = "Drees" if inflow == "drees" else inflow
     mu = f"μ = {float(ds.attrs['mu']):g}, " if "mu" in ds.attrs else ""
-    return f"{mu}{inflow} inflow ({note})"
+    return mu + inflow_note(inflow, ds.attrs.get("paper_inflow_model"))
 
 
 def _title(ax_or_fig, text, ds):

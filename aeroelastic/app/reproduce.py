@@ -28,7 +28,7 @@ from tqdm.auto import tqdm
 
 from aeroelastic.app import paper_comparison as pc
 from aeroelastic.app import plots, studies
-from aeroelastic.app.paper import paper_tables
+from aeroelastic.app.paper import PAPER_INFLOW, inflow_note, paper_tables
 from aeroelastic.app.studies.cases import check_inflow, study_rotor, study_settings
 from aeroelastic.app.studies.runner import Case, run_study
 from aeroelastic.executor import SerialExecutor, local_pool
@@ -36,30 +36,8 @@ from aeroelastic.flight import FlightCondition
 from aeroelastic.results.netcdf_io import save_figure, write_dataset, write_text
 from aeroelastic.trim.solve import solve
 
-#: The inflow model of the paper's Sec. IV.C (Tables 2–7, Figs. 9–18).
-PAPER_INFLOW = "free-wake"
 #: The advance ratio of the paper's Tables 2–7.
 PAPER_MU = 0.3
-
-
-def inflow_note(inflow, fixed=None):
-    """One line that says which inflow model a result used, and whether it is the paper's.
-
-    Parameters
-    ----------
-    inflow : str
-        The model asked for.
-    fixed : str, optional
-        The model a study always uses (the paper's own Drees cases of Sec. IV.B), or
-        ``"none"`` for a structural study.
-    """
-    if fixed == "none":
-        return "no inflow: structural dynamics only"
-    if fixed is not None:
-        return f"{fixed.capitalize()} inflow, as the paper's Sec. IV.B (fixed for this study)"
-    if inflow == PAPER_INFLOW:
-        return "free-wake inflow, as the paper's Sec. IV.C"
-    return f"{inflow.capitalize()} inflow stand-in for the paper's free wake"
 
 
 def baseline_study(

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from aeroelastic.errors import InputError
 from aeroelastic.results.variables import labelled_dataset
 from aeroelastic.structure.assembly import (
     SHAPE_QUANTITIES,
@@ -30,8 +31,26 @@ PAPER_MODE_COUNTS = {"flap": 4, "lag": 4, "torsion": 2}
 N_SHAPE_POINTS = 49
 
 
-class ModeSelectionError(ValueError):
-    """The FE model has fewer modes of a kind than a modal basis asks for."""
+class ModeSelectionError(InputError):
+    """A mode selection is invalid, or the FE model has fewer modes of a kind than it asks for."""
+
+
+def check_mode_counts(counts):
+    """Raise ModeSelectionError unless ``counts`` names known kinds with integers ≥ 0, one > 0.
+
+    Parameters
+    ----------
+    counts : dict
+        Modes kept per kind ({"flap": 4, ...}); a kind not listed keeps none.
+    """
+    unknown = set(counts) - set(DOF_KINDS)
+    if unknown:
+        raise ModeSelectionError(f"counts: unknown kind(s) {sorted(unknown)}; allowed {DOF_KINDS}")
+    for name, wanted in counts.items():
+        if isinstance(wanted, bool) or not isinstance(wanted, (int, np.integer)) or wanted < 0:
+            raise ModeSelectionError(f"counts[{name!r}] = {wanted!r}: must be an integer >= 0")
+    if not any(counts.values()):
+        raise ModeSelectionError(f"counts = {counts}: select at least one mode")
 
 
 @dataclass(frozen=True, eq=False)  # holds arrays: compare fields explicitly
@@ -273,17 +292,13 @@ def modal_basis(rotor, n_elements=5, counts=None, mesh=None):
         If a kind is unknown or the FE model has fewer modes of it than asked.
     """
     counts = dict(PAPER_MODE_COUNTS if counts is None else counts)
-    unknown = set(counts) - set(DOF_KINDS)
-    if unknown:
-        raise ModeSelectionError(f"counts: unknown kind(s) {sorted(unknown)}; allowed {DOF_KINDS}")
+    check_mode_counts(counts)  # before the FE model is assembled
     model = assemble_blade(rotor, mesh=mesh, n_elements=n_elements)
     eig = _solve(model)
     keep = []
     for code, name in enumerate(DOF_KINDS):
         wanted = counts.get(name, 0)
         available = np.flatnonzero(eig.kind == code)
-        if isinstance(wanted, bool) or not isinstance(wanted, (int, np.integer)) or wanted < 0:
-            raise ModeSelectionError(f"counts[{name!r}] = {wanted!r}: must be an integer >= 0")
         if wanted > available.size:
             raise ModeSelectionError(
                 f"counts[{name!r}] = {wanted}: the {model.mesh.n_elements}-element model has only "
@@ -291,8 +306,6 @@ def modal_basis(rotor, n_elements=5, counts=None, mesh=None):
             )
         keep.extend(available[:wanted])
     index = np.sort(np.array(keep, dtype=int))
-    if index.size == 0:
-        raise ModeSelectionError(f"counts = {counts}: select at least one mode")
     phi = eig.shapes[:, index]
     labels = np.array(_labels(eig.kind))[index]
     return ModalBasis(

@@ -134,3 +134,11 @@ def test_taichi_starts_without_printing():
     code = "from wake.taichi_runtime import ensure_taichi; ensure_taichi()"
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert "[Taichi]" not in run.stdout + run.stderr
+
+
+def test_the_paper_s_own_drees_studies_are_not_called_a_stand_in(quick_reproduce):
+    # Tables A1/A2 and Fig. 8 used Drees inflow in the paper too (Sec. IV.B)
+    out, _ = quick_reproduce
+    fig = plots.plot_hub_vibration_bars(read_dataset(out / "single_device_drees.nc"), "flap")
+    title = fig._suptitle.get_text()
+    assert "as the paper's Sec. IV.B" in title and "stand-in" not in title

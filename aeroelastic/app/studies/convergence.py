@@ -131,6 +131,7 @@ def single_device_drees_study(
         title="each device alone, 2 flap + 2 lag + 2 torsion modes (Tables A1, A2)",
         mu=CONVERGENCE_MU,
         inflow_model="drees",
+        paper_inflow_model="drees",  # Sec. IV.B: Drees in the paper too, not a stand-in
         rotor=rotor.name,
     )
     return ds
@@ -253,6 +254,7 @@ def flap_mode_convergence_study(
         title="4/rev hub loads vs number of flap modes, fixed flap input (Fig. 8)",
         mu=CONVERGENCE_MU,
         inflow_model="drees",
+        paper_inflow_model="drees",  # Sec. IV.B: Drees in the paper too, not a stand-in
         rotor=rotor.name,
     )
     return ds
