@@ -101,7 +101,11 @@ class WakeSettings:
     shed_wake : bool
         Add the shed vorticity (∂Γ/∂ψ) of the near wake, spanwise vortices across the sheet at
         every age up to the roll-up, so that vortex lines are continuous in ψ as well as r
-        (:func:`wake.blade_vortices.shed_strengths`). Default False (the wake of before).
+        (:func:`wake.blade_vortices.shed_strengths`). Default True: the lift deficiency of the
+        near and returning wake that a quasi-steady lifting line lacks (docs/validation.md,
+        "Effect of the shed wake": at μ = 0.3, Δψ = 5°, the 4/rev M_x, M_y −2.2 and −3.5,
+        M_z +2.6 points of M_z0; the coupled trim converges with it from hover to μ = 0.40).
+        False gives the wake of the studies measured before it was the default.
     release_radius : float
         Blade tip radius, the outer edge of the bound vortex, units of R. The tip vortex rolls
         up at Betz's radius of the outboard trailed vorticity (this radius when Γ only drops at
@@ -186,7 +190,7 @@ class WakeSettings:
     near_wake_deg: float = 30.0
     root_vortex: bool = True
     root_wake: str = "auto"
-    shed_wake: bool = False
+    shed_wake: bool = True
     release_radius: float = 1.0
     release_height: float = 0.0
     start: str = "auto"
