@@ -13,9 +13,11 @@ The Numba kernels are the plain formula written as well as Numba allows: structu
 and one division per interaction for random segments, two square roots and one division for
 filaments (|P − node| once per node, the filaments walked as one chain), no guards (valid away
 from the segments' lines, as for the random points here). Both sides are timed on the whole call
-from segment end points (their O(N) tables included), alternately, best of five after a warm-up
-call that compiles them. Under load the ratios still scatter, probably because Numba splits the
-points into equal shares ahead of time while Taichi hands them out in blocks: quote a quiet run.
+from segment end points (their O(N) tables included), alternately, after a warm-up call that
+compiles them: best of five rounds, or of up to twenty while the rounds so far took under 2 s
+(the M = N = 3e3 cases, whose 10–40 ms calls a shared machine's load otherwise decides). Under
+load the two-thread ratios still scatter, probably because Numba splits the points into equal
+shares ahead of time while Taichi hands them out in blocks: quote a quiet run, or ``--one-core``.
 Both are checked against the NumPy reference (``backend="numpy"``, timed on 200 points, its cost
 being linear in M) to 1e-12 of the largest velocity.
 
@@ -134,15 +136,21 @@ def _helices(n_seg, rng):
     return points, nodes
 
 
-def _best_times(calls, repeats=5, clock=time.perf_counter):
-    """Best time of each call, the calls alternating so that load hits them alike."""
+def _best_times(calls, repeats=5, clock=time.perf_counter, budget=2.0, max_repeats=20):
+    """Best time of each call, the calls alternating so that load hits them alike: ``repeats``
+    rounds, then more (up to ``max_repeats``) while the rounds so far took less than ``budget``
+    seconds, so that the short cases (M = N = 3e3: 10–40 ms a call) get the extra chances a
+    shared machine's load needs to leave one quiet round in each."""
     best = [np.inf] * len(calls)
     results = [None] * len(calls)
-    for _ in range(repeats):
+    start = clock()
+    rounds = 0
+    while rounds < repeats or (rounds < max_repeats and clock() - start < budget):
         for i, call in enumerate(calls):
             t0 = clock()
             results[i] = call()
             best[i] = min(best[i], clock() - t0)
+        rounds += 1
     return best, results
 
 
@@ -175,7 +183,7 @@ def _case(kind, n, rng, numba_runs, taichi_runs, clock):
     times, results = _best_times(calls, clock=clock)
     sub = points[:NUMPY_POINTS]
     (t_np,), (v_np,) = _best_times(
-        [lambda: induced_velocity(sub, *args, backend="numpy")], 1, clock
+        [lambda: induced_velocity(sub, *args, backend="numpy")], 1, clock, max_repeats=1
     )
     scale = np.abs(v_np).max()
     for v in results:
