@@ -40,18 +40,19 @@ the twelfth power of distances and lengths, which stay normal numbers below 1e30
 below 1e25 R."""
 _TINY = 1e-300  # guards 0/0 of exactly singular configurations; far below any physical value
 _ZERO_LENGTH = 1e-28  # squared length (R²) below which a segment is treated as zero-length
-# Node rows of the structure of arrays: node, r0 to the next node, Γ/4π and core term of that link.
-_NX, _R0X, _COEF, _CORE = 0, 3, 6, 7
-_N_ROWS = 8
+# Node rows of the structure of arrays: node, r0 to the next node, Γ/4π, core term and L² = |r0|²
+# of that link.
+_NX, _R0X, _COEF, _CORE, _LENGTH2 = 0, 3, 6, 7, 8
+_N_ROWS = 9
 # Models of the general kernels (Vatistas n = 2 has its own kernels).
 _MODEL_CODE = {"none": 0, "rankine": 1, "lamb_oseen": 2, "vatistas": 3}
 # 64-bit analogue of the single-precision 0x5F3759DF: this pattern minus half the bits of a
 # double x > 0 is within 3.5 % of 1/√x (measured 3.44 % over 1e-300 … 1e300).
 _RSQRT_SEED = 0x5FE6EB50C7B537A9
-# Added to each of two denominators that share one division: with it their product is at least
-# 1e-300 (a normal number); it changes a denominator only below 1e-134, i.e. a point within
-# about 1e-40 R of a vortex node.
-_PAIR_GUARD = 1e-150
+# Added to each of three denominators that share one division: with it their product is at least
+# 1e-300 (a normal number); it changes a denominator only below 1e-84, i.e. for a point within
+# about 1e-28 R of a vortex node (far less with a core).
+_TRIPLE_GUARD = 1e-100
 
 
 def _as_batch(name, array, trailing):
@@ -127,10 +128,10 @@ def chain_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatista
 
     Returns
     -------
-    ndarray, shape (T, 8, K)
+    ndarray, shape (T, 9, K)
         For the K nodes: position (3 rows), r0 to the next node (3), Γ/4π of that link (zero for
-        joining links, zero-length segments and the last node) and its core term (r_c²L² for
-        Rankine, β/(r_c²L²) for Lamb–Oseen, (r_c²L²)^n for Vatistas).
+        joining links, zero-length segments and the last node), its core term (r_c²L² for
+        Rankine, β/(r_c²L²) for Lamb–Oseen, (r_c²L²)^n for Vatistas) and L² = |r0|².
     """
     n_batch, n_seg = seg_start.shape[:2]
     new_chain = np.ones(n_seg, dtype=bool)
@@ -147,19 +148,21 @@ def chain_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatista
     link_core = np.zeros((n_batch, n_nodes))
     link_gamma[:, end_index - 1] = np.where(length2[:, end_index - 1] < _ZERO_LENGTH, 0.0, gamma)
     link_core[:, end_index - 1] = core_radius
-    return _table(nodes, r0, link_gamma, _core_term(link_core, length2, core, vatistas_n))
+    core_term = _core_term(link_core, length2, core, vatistas_n)
+    return _table(nodes, r0, link_gamma, core_term, length2)
 
 
 def segment_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatistas_n=2.0):
     """Per-segment constants of the Taichi kernel for segments that do not form chains.
 
     Same rows as :func:`chain_table`, one column per segment: start point, r0 = end − start,
-    Γ/4π (zero for zero-length segments) and core term. Shape (T, 8, N).
+    Γ/4π (zero for zero-length segments), core term and L². Shape (T, 9, N).
     """
     r0 = seg_end - seg_start
     length2 = np.einsum("tnk,tnk->tn", r0, r0)
     gamma = np.where(length2 < _ZERO_LENGTH, 0.0, gamma)
-    return _table(seg_start, r0, gamma, _core_term(core_radius, length2, core, vatistas_n))
+    core_term = _core_term(core_radius, length2, core, vatistas_n)
+    return _table(seg_start, r0, gamma, core_term, length2)
 
 
 def _core_term(core_radius, length2, core, vatistas_n):
@@ -174,13 +177,14 @@ def _core_term(core_radius, length2, core, vatistas_n):
     return np.zeros_like(rc2l2)
 
 
-def _table(points, r0, gamma, core_term):
-    """Structure of arrays (T, 8, K): points, r0, Γ/4π, core term."""
+def _table(points, r0, gamma, core_term, length2):
+    """Structure of arrays (T, 9, K): points, r0, Γ/4π, core term, L²."""
     table = np.empty((points.shape[0], _N_ROWS, points.shape[1]))
     table[:, _NX : _NX + 3] = np.moveaxis(points, 2, 1)
     table[:, _R0X : _R0X + 3] = np.moveaxis(r0, 2, 1)
     table[:, _COEF] = gamma / (4.0 * np.pi)
     table[:, _CORE] = core_term
+    table[:, _LENGTH2] = length2
     return table
 
 
@@ -290,11 +294,11 @@ def _rsqrt(x: ti.f64) -> ti.f64:
 
 
 @ti.func
-def _load_pair(pts: ti.template(), t, first):
-    """Points ``first`` and ``first + 1`` of batch t as rows; the second repeats the first past
-    the end (computed, not stored)."""
-    p = ti.Matrix.zero(ti.f64, 2, 3)
-    for i in ti.static(range(2)):
+def _load_points(pts: ti.template(), t, first, count: ti.template()):
+    """Points ``first`` … ``first + count − 1`` of batch t as rows; past the end the last point
+    is repeated (computed, not stored)."""
+    p = ti.Matrix.zero(ti.f64, count, 3)
+    for i in ti.static(range(count)):
         m = ti.min(first + i, pts.shape[1] - 1)
         for k in ti.static(range(3)):
             p[i, k] = pts[t, m, k]
@@ -302,8 +306,8 @@ def _load_pair(pts: ti.template(), t, first):
 
 
 @ti.func
-def _store_pair(out: ti.template(), t, first, v: ti.template()):
-    for i in ti.static(range(2)):
+def _store_points(out: ti.template(), t, first, v: ti.template()):
+    for i in ti.static(range(v.n)):
         if first + i < out.shape[1]:
             for k in ti.static(range(3)):
                 out[t, first + i, k] = v[i, k]
@@ -321,7 +325,7 @@ def _segment_kernel_vatistas2(
         v = Γ/4π · (r0·r1 |r2| − r0·r2 |r1|) / √(|r1|²|r2|²(r_c⁴L⁴ + c2²)) · r0 × r1.
     """
     for t, pair in ti.ndrange(pts.shape[0], (pts.shape[1] + 1) // 2):
-        p = _load_pair(pts, t, 2 * pair)
+        p = _load_points(pts, t, 2 * pair, 2)
         v = ti.Matrix.zero(ti.f64, 2, 3)
         for j in range(table.shape[2]):
             start = ti.Vector([table[t, 0, j], table[t, 1, j], table[t, 2, j]])
@@ -338,7 +342,7 @@ def _segment_kernel_vatistas2(
                 s = coef * bracket * _rsqrt(r1_sq * r2_sq * (core_term + c2 * c2) + _TINY)
                 for k in ti.static(range(3)):
                     v[i, k] += s * cross[k]
-        _store_pair(out, t, 2 * pair, v)
+        _store_points(out, t, 2 * pair, v)
 
 
 @ti.kernel
@@ -347,42 +351,58 @@ def _chain_kernel_vatistas2(
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
     out: ti.types.ndarray(dtype=ti.f64, ndim=3),
 ):
-    """Chain kernel, Vatistas n = 2, two points per thread: |P − node| once per node,
-    √(r_c⁴L⁴ + c2²) per link, and one division for both points: with the denominators
-    d_i = |r1||r2|√(r_c⁴L⁴ + c2²) of points 0 and 1, 1/d0 = d1/(d0 d1) and 1/d1 = d0/(d0 d1)."""
-    for t, pair in ti.ndrange(pts.shape[0], (pts.shape[1] + 1) // 2):
-        p = _load_pair(pts, t, 2 * pair)
-        v = ti.Matrix.zero(ti.f64, 2, 3)
-        r1 = ti.Matrix.zero(ti.f64, 2, 3)
-        dist1 = ti.Vector([0.0, 0.0])
-        for i in ti.static(range(2)):
-            for k in ti.static(range(3)):
-                r1[i, k] = p[i, k] - table[t, k, 0]
-            dist1[i] = ti.sqrt(r1[i, 0] ** 2 + r1[i, 1] ** 2 + r1[i, 2] ** 2)
+    """Chain kernel, Vatistas n = 2, three points per thread. Link j joins node j to node j + 1;
+    only r2 = P − node_(j+1) is formed (r0 × r1 = r0 × r2, r0·r1 = r0·r2 + L²) and |P − node|
+    is carried to the next link. With g = √(r_c⁴L⁴ + c2²), the denominators d_i = |r1||r2|g_i
+    of points 0 and 1 and e = |r1||r2| of point 2 share one division, 1/d0 = d1 e/(d0 d1 e) etc.,
+    and point 2 takes 1/g from multiplications (:func:`_rsqrt`): five square roots and one
+    division for three interactions, which balances the square-root unit against the others.
+    At node j (r1 = 0) r2 = −r0 exactly, so r0 × r2 = 0 and the link adds exactly nothing, as
+    the reference's r1/|r1| := 0 gives."""
+    for t, triple in ti.ndrange(pts.shape[0], (pts.shape[1] + 2) // 3):
+        p = _load_points(pts, t, 3 * triple, 3)
+        v = ti.Matrix.zero(ti.f64, 3, 3)
+        dist1 = ti.Vector([0.0, 0.0, 0.0])
+        for i in ti.static(range(3)):
+            r1 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]])
+            r1 -= ti.Vector([table[t, 0, 0], table[t, 1, 0], table[t, 2, 0]])
+            dist1[i] = ti.sqrt(r1.dot(r1))
         for j in range(table.shape[2] - 1):
             node = ti.Vector([table[t, 0, j + 1], table[t, 1, j + 1], table[t, 2, j + 1]])
             r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
-            coef, core_term = table[t, 6, j], table[t, 7, j]
-            num = ti.Vector([0.0, 0.0])
-            den = ti.Vector([0.0, 0.0])
-            cross = ti.Matrix.zero(ti.f64, 2, 3)
-            for i in ti.static(range(2)):
-                r1i = ti.Vector([r1[i, 0], r1[i, 1], r1[i, 2]])
+            coef, core_term, length2 = table[t, 6, j], table[t, 7, j], table[t, 8, j]
+            num = ti.Vector([0.0, 0.0, 0.0])
+            den = ti.Vector([0.0, 0.0, 0.0])
+            root2 = 0.0  # 1/g of point 2
+            cross = ti.Matrix.zero(ti.f64, 3, 3)
+            for i in ti.static(range(3)):
                 r2 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]]) - node
-                c = r0.cross(r1i)
+                c = r0.cross(r2)
                 c2 = c.dot(c)
                 dist2 = ti.sqrt(r2.dot(r2))  # shared with the next link
-                num[i] = coef * (r0.dot(r1i) * dist2 - r0.dot(r2) * dist1[i])
-                den[i] = dist1[i] * dist2 * ti.sqrt(core_term + c2 * c2) + _PAIR_GUARD
+                r0_r2 = r0.dot(r2)
+                num[i] = coef * ((r0_r2 + length2) * dist2 - r0_r2 * dist1[i])
+                if ti.static(i < 2):
+                    den[i] = dist1[i] * dist2 * ti.sqrt(core_term + c2 * c2) + _TRIPLE_GUARD
+                else:
+                    den[i] = dist1[i] * dist2 + _TRIPLE_GUARD
+                    # + _TINY: on the line of a singular (r_c = 0) vortex, where r0 × r2 = 0
+                    root2 = _rsqrt(core_term + c2 * c2 + _TINY)
                 for k in ti.static(range(3)):
                     cross[i, k] = c[k]
-                    r1[i, k] = r2[k]
                 dist1[i] = dist2
-            inv = 1.0 / (den[0] * den[1])
-            s = ti.Vector([num[0] * den[1] * inv, num[1] * den[0] * inv])
-            for i, k in ti.static(ti.ndrange(2, 3)):
+            den01 = den[0] * den[1]
+            inv = 1.0 / (den01 * den[2])
+            s = ti.Vector(
+                [
+                    num[0] * (den[1] * den[2] * inv),
+                    num[1] * (den[0] * den[2] * inv),
+                    (num[2] * root2) * (den01 * inv),
+                ]
+            )
+            for i, k in ti.static(ti.ndrange(3, 3)):
                 v[i, k] += s[i] * cross[i, k]
-        _store_pair(out, t, 2 * pair, v)
+        _store_points(out, t, 3 * triple, v)
 
 
 def _taichi(pts, a, b, g, rc, core, vatistas_n):

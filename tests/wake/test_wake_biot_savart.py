@@ -260,9 +260,10 @@ def test_multiply_only_inverse_root_is_exact_to_round_off():
 
 
 @pytest.mark.parametrize("chained", [False, True])
-def test_odd_point_counts_in_the_two_point_kernels(chained):
-    # The Vatistas n = 2 kernels take points in pairs; with an odd count the last pair repeats
-    # its point and must write nothing more. Every count from 1 to 7 against the reference.
+def test_point_counts_that_do_not_fill_the_last_group(chained):
+    # The Vatistas n = 2 kernels take points in pairs (segments) or triples (chains); a last
+    # group that is not full repeats its last point and must write nothing more. Every count
+    # from 1 to 7 (every remainder of both) against the reference.
     rng = np.random.default_rng(10)
     if chained:
         nodes = np.cumsum(rng.normal(scale=0.1, size=(30, 3)), axis=0)
