@@ -49,10 +49,11 @@ _MODEL_CODE = {"none": 0, "rankine": 1, "lamb_oseen": 2, "vatistas": 3}
 # 64-bit analogue of the single-precision 0x5F3759DF: this pattern minus half the bits of a
 # double x > 0 is within 3.5 % of 1/√x (measured 3.44 % over 1e-300 … 1e300).
 _RSQRT_SEED = 0x5FE6EB50C7B537A9
-# Added to each of three denominators that share one division: with it their product is at least
-# 1e-300 (a normal number); it changes a denominator only below 1e-84, i.e. for a point within
-# about 1e-28 R of a vortex node (far less with a core).
-_TRIPLE_GUARD = 1e-100
+# Added to the denominators that a division serves (three in the chain kernel, one in the
+# segment kernel): the product of three is then at least 1e-300 (a normal number); it changes a
+# denominator only below 1e-84, i.e. for a point within about 1e-28 R of a vortex node or end
+# (far less with a core).
+_DIVISION_GUARD = 1e-100
 
 
 def _as_batch(name, array, trailing):
@@ -319,30 +320,42 @@ def _segment_kernel_vatistas2(
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
     out: ti.types.ndarray(dtype=ti.f64, ndim=3),
 ):
-    """Per-segment kernel, Vatistas n = 2, two points per thread: two square roots and no
-    division per interaction,
+    """Per-segment kernel, Vatistas n = 2, four points per thread. Points 0–2 take two square
+    roots and no division per interaction,
 
-        v = Γ/4π · (r0·r1 |r2| − r0·r2 |r1|) / √(|r1|²|r2|²(r_c⁴L⁴ + c2²)) · r0 × r1.
-    """
-    for t, pair in ti.ndrange(pts.shape[0], (pts.shape[1] + 1) // 2):
-        p = _load_points(pts, t, 2 * pair, 2)
-        v = ti.Matrix.zero(ti.f64, 2, 3)
+        v = Γ/4π · (r0·r1 |r2| − r0·r2 |r1|) / √(|r1|²|r2|²(r_c⁴L⁴ + c2²)) · r0 × r1,
+
+    the inverse root from multiplications (:func:`_rsqrt`); point 3 takes the third root
+    √(r_c⁴L⁴ + c2²) and a division instead, which moves work from the multipliers to the
+    square-root unit: nine square roots and one division for four interactions."""
+    for t, quad in ti.ndrange(pts.shape[0], (pts.shape[1] + 3) // 4):
+        p = _load_points(pts, t, 4 * quad, 4)
+        v = ti.Matrix.zero(ti.f64, 4, 3)
         for j in range(table.shape[2]):
             start = ti.Vector([table[t, 0, j], table[t, 1, j], table[t, 2, j]])
             r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
             coef, core_term = table[t, 6, j], table[t, 7, j]
-            for i in ti.static(range(2)):
+            s = ti.Vector.zero(ti.f64, 4)
+            cross = ti.Matrix.zero(ti.f64, 4, 3)
+            for i in ti.static(range(4)):
                 r1 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]]) - start
                 r2 = r1 - r0
-                cross = r0.cross(r1)
-                c2 = cross.dot(cross)
+                c = r0.cross(r1)
+                c2 = c.dot(c)
                 r1_sq, r2_sq = r1.dot(r1), r2.dot(r2)
-                bracket = r0.dot(r1) * ti.sqrt(r2_sq) - r0.dot(r2) * ti.sqrt(r1_sq)
-                # + _TINY: a point at an end (|r| = 0, bracket = 0) gives 0, not 0 · ∞
-                s = coef * bracket * _rsqrt(r1_sq * r2_sq * (core_term + c2 * c2) + _TINY)
+                dist1, dist2 = ti.sqrt(r1_sq), ti.sqrt(r2_sq)
+                bracket = r0.dot(r1) * dist2 - r0.dot(r2) * dist1
+                if ti.static(i < 3):
+                    # + _TINY: a point at an end (|r| = 0, bracket = 0) gives 0, not 0 · ∞
+                    s[i] = coef * bracket * _rsqrt(r1_sq * r2_sq * (core_term + c2 * c2) + _TINY)
+                else:
+                    den = dist1 * dist2 * ti.sqrt(core_term + c2 * c2) + _DIVISION_GUARD
+                    s[i] = coef * bracket / den
                 for k in ti.static(range(3)):
-                    v[i, k] += s * cross[k]
-        _store_points(out, t, 2 * pair, v)
+                    cross[i, k] = c[k]
+            for i, k in ti.static(ti.ndrange(4, 3)):
+                v[i, k] += s[i] * cross[i, k]
+        _store_points(out, t, 4 * quad, v)
 
 
 @ti.kernel
@@ -383,9 +396,9 @@ def _chain_kernel_vatistas2(
                 r0_r2 = r0.dot(r2)
                 num[i] = coef * ((r0_r2 + length2) * dist2 - r0_r2 * dist1[i])
                 if ti.static(i < 2):
-                    den[i] = dist1[i] * dist2 * ti.sqrt(core_term + c2 * c2) + _TRIPLE_GUARD
+                    den[i] = dist1[i] * dist2 * ti.sqrt(core_term + c2 * c2) + _DIVISION_GUARD
                 else:
-                    den[i] = dist1[i] * dist2 + _TRIPLE_GUARD
+                    den[i] = dist1[i] * dist2 + _DIVISION_GUARD
                     # + _TINY: on the line of a singular (r_c = 0) vortex, where r0 × r2 = 0
                     root2 = _rsqrt(core_term + c2 * c2 + _TINY)
                 for k in ti.static(range(3)):
