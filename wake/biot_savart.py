@@ -12,18 +12,21 @@ zero-length segments, give finite values.
 
 The Taichi kernels work on batches: ``T`` independent sets (the wake at ``T`` azimuths), each with
 ``M`` points and ``N`` segments, as a structure of arrays with the per-segment constants r0,
-Γ/4π and the core term precomputed. Wake filaments are chains of segments sharing their end
+Γ/4π, the core term and L² precomputed. Wake filaments are chains of segments sharing their end
 points: where at least half the segments continue the previous one they are stored as chains of
 nodes (a segment that does not continue the previous one starts a new chain after a zero-strength
 link), so that |P − node| serves two segments; unchained sets use the per-segment kernel. With
 c2 = |r0 × r1|² and L² = |r0|², the Vatistas n = 2 factor is F = 1/√(r_c⁴ L⁴ + c2²).
 
 The square root and the division share one slow unit of the CPU, which bounds a plainly written
-kernel (four such operations per interaction: |r1|, |r2|, √(r_c⁴L⁴ + c2²) and one division). The
-Vatistas n = 2 kernels, the wake's production case, take two points per thread and use fewer:
-the per-segment kernel computes |r1| and |r2| and the inverse root of |r1|²|r2|²(r_c⁴L⁴ + c2²)
-with multiplications only (:func:`_rsqrt`); the chain kernel computes two roots per interaction
-and one division for both points. Both reach the NumPy reference to round-off.
+kernel (four such operations per interaction: |r1|, |r2|, √(r_c⁴L⁴ + c2²) and one division);
+replacing them all by multiplications (:func:`_rsqrt`) makes the multipliers the bound instead.
+The Vatistas n = 2 kernels, the wake's production case, balance the two with several points per
+thread: the per-segment kernel takes four, three of them with the roots |r1|, |r2| and the
+inverse root of |r1|²|r2|²(r_c⁴L⁴ + c2²) from multiplications, the fourth with three roots and
+a division; the chain kernel takes three, computes |P − node| once per node, the core root of
+two points by the unit and of the third by multiplications, and one division for all three (measured
+choices: ``benchmarks/README.md``). Both reach the NumPy reference to round-off.
 """
 
 import numpy as np
