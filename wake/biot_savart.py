@@ -39,8 +39,8 @@ from wake.taichi_runtime import ensure_taichi
 BACKENDS = ("taichi", "numpy")
 MAX_COORDINATE = 1e20
 """Largest |coordinate| accepted, units of R: the Vatistas n = 2 kernels form products of up to
-the twelfth power of distances and lengths, which stay normal numbers below 1e300 for distances
-below 1e25 R."""
+the fourteenth power of distances and lengths (the chain kernel's three denominators), which
+stay normal numbers below 1e300 for distances below 1e21 R."""
 _TINY = 1e-300  # guards 0/0 of exactly singular configurations; far below any physical value
 _ZERO_LENGTH = 1e-28  # squared length (R²) below which a segment is treated as zero-length
 # Node rows of the structure of arrays: node, r0 to the next node, Γ/4π, core term and L² = |r0|²
@@ -54,8 +54,9 @@ _MODEL_CODE = {"none": 0, "rankine": 1, "lamb_oseen": 2, "vatistas": 3}
 _RSQRT_SEED = 0x5FE6EB50C7B537A9
 # Added to the denominators that a division serves (three in the chain kernel, one in the
 # segment kernel): the product of three is then at least 1e-300 (a normal number); it changes a
-# denominator only below 1e-84, i.e. for a point within about 1e-28 R of a vortex node or end
-# (far less with a core).
+# denominator only below 1e-84, i.e. for a point within about 1e-28 R of an end of a singular
+# (r_c = 0) segment 1 R long (1e-14 R of one 1e-14 R long, the shortest: _ZERO_LENGTH), within
+# far less with a core.
 _DIVISION_GUARD = 1e-100
 
 
@@ -311,6 +312,7 @@ def _load_points(pts: ti.template(), t, first, count: ti.template()):
 
 @ti.func
 def _store_points(out: ti.template(), t, first, v: ti.template()):
+    """Rows of v as points ``first`` … of batch t, those past the end left out."""
     for i in ti.static(range(v.n)):
         if first + i < out.shape[1]:
             for k in ti.static(range(3)):
@@ -373,8 +375,9 @@ def _chain_kernel_vatistas2(
     of points 0 and 1 and e = |r1||r2| of point 2 share one division, 1/d0 = d1 e/(d0 d1 e) etc.,
     and point 2 takes 1/g from multiplications (:func:`_rsqrt`): five square roots and one
     division for three interactions, which balances the square-root unit against the others.
-    At node j (r1 = 0) r2 = −r0 exactly, so r0 × r2 = 0 and the link adds exactly nothing, as
-    the reference's r1/|r1| := 0 gives."""
+    At node j (r1 = 0) r2 = −r0 exactly, so r0 × r2 = 0 exactly (its products commute; Taichi
+    1.7 contracts none into a fused multiply–add) and the link adds exactly nothing, as the
+    reference's r1/|r1| := 0 gives; the chained test's points on the nodes check it."""
     for t, triple in ti.ndrange(pts.shape[0], (pts.shape[1] + 2) // 3):
         p = _load_points(pts, t, 3 * triple, 3)
         v = ti.Matrix.zero(ti.f64, 3, 3)
