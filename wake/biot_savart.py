@@ -26,7 +26,10 @@ thread: the per-segment kernel takes four, three of them with the roots |r1|, |r
 inverse root of |r1|²|r2|²(r_c⁴L⁴ + c2²) from multiplications, the fourth with three roots and
 a division; the chain kernel takes three, computes |P − node| once per node, the core root of
 two points by the unit and of the third by multiplications, and one division for all three (measured
-choices: ``benchmarks/README.md``). Both reach the NumPy reference to round-off.
+choices: ``benchmarks/README.md``). Both reach the NumPy reference to round-off of the
+largest velocity; the chain kernel's r0·r1 = r0·r2 + L² cancels near node j, so within
+1e-6 R of a node of a link with a small core (r_c = 1e-3 R) a velocity there is good to a few
+1e-12 of itself (measured; the kernel before: 4–9e-12), coreless links being no wake's.
 """
 
 import numpy as np
@@ -377,7 +380,10 @@ def _chain_kernel_vatistas2(
     division for three interactions, which balances the square-root unit against the others.
     At node j (r1 = 0) r2 = −r0 exactly, so r0 × r2 = 0 exactly (its products commute; Taichi
     1.7 contracts none into a fused multiply–add) and the link adds exactly nothing, as the
-    reference's r1/|r1| := 0 gives; the chained test's points on the nodes check it."""
+    reference's r1/|r1| := 0 gives; the chained test's points on the nodes check it (a fused
+    multiply–add would leave r0 × r2 a few ulps from zero over the guarded denominator and fail
+    it by many orders: checked by injecting such an error). Zeroing the numerator at |r1| = 0
+    instead costs 4 % of the kernel's rate (measured, one core, N = 1e4)."""
     for t, triple in ti.ndrange(pts.shape[0], (pts.shape[1] + 2) // 3):
         p = _load_points(pts, t, 3 * triple, 3)
         v = ti.Matrix.zero(ti.f64, 3, 3)

@@ -261,7 +261,7 @@ def test_multiply_only_inverse_root_is_exact_to_round_off():
 
 @pytest.mark.parametrize("chained", [False, True])
 def test_point_counts_that_do_not_fill_the_last_group(chained):
-    # The Vatistas n = 2 kernels take points in pairs (segments) or triples (chains); a last
+    # The Vatistas n = 2 kernels take points in fours (segments) or threes (chains); a last
     # group that is not full repeats its last point and must write nothing more. Every count
     # from 1 to 7 (every remainder of both) against the reference.
     rng = np.random.default_rng(10)
