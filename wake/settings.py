@@ -57,6 +57,19 @@ class WakeSettings:
         self-induction of the discretised filament unreliable and close vortex encounters
         stall the relaxation (measured at μ = 0.25: 0.02 R and 0.035 R do not converge in 60
         iterations, 0.05 R converges in 9). Also the core of the blades' own vortices.
+    station_core_radius : float or None
+        Smallest core radius of the tip vortices (free and far wake) where their inflow at the
+        blade stations is evaluated, units of R; the wake's own motion keeps their core
+        (``core_radius0`` with Squire growth). Allowed (0, 0.2]. Default None: their own core
+        everywhere (the wake of before, bitwise). For a physical core (``core_radius0`` ≈
+        0.1 c): a station stands for a blade section of chord c, whose lift follows the upwash
+        over its chord, and a vortex passing within a chord of it is not resolved by the one
+        point; with a 0.008 R core such a passage moves the inflow at that point by several
+        times the mean, and the time march's averaged inflow settles too slowly
+        (measured at μ = 0.15, Δψ = 10°, the rotor file's wake, for Γ of a Drees trim:
+        standard error 1.0e-2 after 60 revolutions without, 5e-3 met after 22 with 0.04 R =
+        c/2; docs/validation.md). It does not help the relaxation at μ = 0.3, which stalls on
+        the wake's own geometry (close tip-vortex passages), nor the geometry.
     kinematic_viscosity : float
         ν/(ΩR²) of the air; default 1.49e-8 (ν = 1.57e-4 ft²/s, Ω = 40.12 rad/s, R = 16.2 ft).
         Allowed [0, 1e-4].
@@ -181,6 +194,7 @@ class WakeSettings:
     core: str = "vatistas"
     vatistas_n: float = 2.0
     core_radius0: float = 0.05
+    station_core_radius: float | None = None
     kinematic_viscosity: float = 1.49e-8
     squire_a1: float = 6.5e-5
     near_wake_deg: float = 30.0
@@ -230,6 +244,8 @@ class WakeSettings:
                 raise WakeInputError(f"{name} = {getattr(self, name)!r} is not one of {allowed}")
         check_core(self.core, self.vatistas_n)
         check_range("core_radius0", self.core_radius0, 0.0, 0.2, low_open=True)
+        if self.station_core_radius is not None:
+            check_range("station_core_radius", self.station_core_radius, 0.0, 0.2, low_open=True)
         check_range("kinematic_viscosity", self.kinematic_viscosity, 0.0, 1e-4)
         check_range("squire_a1", self.squire_a1, 0.0, 1e-2)
         check_range("far_wake_length", self.far_wake_length, 0.0, 100.0, low_open=True)

@@ -101,6 +101,15 @@ class _RotorWake:
         tip_core = np.broadcast_to(squire_core_radius(zeta_mid, *squire), tip_gamma.shape)
         self.gamma = np.concatenate([lattice.all_blades(tip_gamma), fixed_gamma], axis=1)
         self.core = np.concatenate([lattice.all_blades(tip_core), fixed_core], axis=1)
+        self.station_core = self.core
+        if settings.station_core_radius is not None:  # the tip vortices as the blade sees them
+            self.station_core = self.core.copy()
+            n_tip = lattice.n_blades * tip_core.shape[1]
+            np.maximum(
+                self.station_core[:, :n_tip],
+                settings.station_core_radius,
+                out=self.station_core[:, :n_tip],
+            )
 
     def marker_strength(self):
         """Tip-vortex strength at blade 0's markers, Γ_max at their release, zero before the
@@ -144,15 +153,17 @@ class _RotorWake:
             out[:, :, k] = -v[..., 2]
         return out
 
-    def velocity(self, points, markers):
-        """Induced velocity (ΩR) at ``points`` (n_psi, M, 3) of the wake ``markers``."""
+    def velocity(self, points, markers, core=None):
+        """Induced velocity (ΩR) at ``points`` (n_psi, M, 3) of the wake ``markers``, its
+        segments' core radii ``core`` (default their own, :attr:`core`)."""
         start, end = self.segments(markers)
         s = self.settings
+        core = self.core if core is None else core
         return evaluate_batched(
-            points, start, end, self.gamma, self.core, s.core, s.backend, s.vatistas_n
+            points, start, end, self.gamma, core, s.core, s.backend, s.vatistas_n
         )
 
-    def row_velocity(self, points, markers, j, far_velocity):
+    def row_velocity(self, points, markers, j, far_velocity, core=None):
         """Induced velocity (ΩR) at ``points`` (M, 3) of the wake at time ψ_j alone, its
         blades' markers the rows j + b·n_psi/N_b of ``markers`` and its far wake convected at
         ``far_velocity`` (ΩR); shape (M, 3)."""
@@ -168,7 +179,7 @@ class _RotorWake:
             start[None],
             end[None],
             self.gamma[j : j + 1],
-            self.core[j : j + 1],
+            (self.core if core is None else core)[j : j + 1],
             s.core,
             s.backend,
             s.vatistas_n,
@@ -321,9 +332,11 @@ def solve_wake(
     )
 
     def induced_inflow(x):
-        return -rotor.velocity(stations, x)[..., 2]
+        return -rotor.velocity(stations, x, rotor.station_core)[..., 2]
 
     def induced_and_inflow(x):  # at the markers and the stations, one pass over the segments
+        if rotor.station_core is not rotor.core:
+            return rotor.velocity(x, x), induced_inflow(x)
         v = rotor.velocity(np.concatenate([x, stations], axis=1), x)
         return v[:, : x.shape[1]], -v[:, x.shape[1] :, 2]
 
@@ -371,7 +384,7 @@ def solve_wake(
 
         def row_inflow(x, j):
             points = blade_stations[(j + offsets) % lattice.n_psi].reshape(-1, 3)
-            w = rotor.row_velocity(points, x, j, far_velocity)[:, 2]
+            w = rotor.row_velocity(points, x, j, far_velocity, rotor.station_core)[:, 2]
             return -w.reshape(n_blades, r.size)
 
         markers, lambda_wake, history, inflow_history = march(

@@ -144,3 +144,40 @@ def test_auto_marches_where_the_relaxation_finds_no_periodic_wake(drees_wake_inp
     assert "did not converge" in fallback.attrs["relaxation_failure"]
     assert "relaxation_failure" not in marched.attrs
     np.testing.assert_array_equal(fallback.lambda_induced, marched.lambda_induced)
+
+
+def test_station_core_lets_the_march_settle_with_a_physical_core(drees_wake_inputs):
+    # A physical tip-vortex core, 0.1 c = 0.008 R: a vortex passing within a core radius of a
+    # blade station moves the inflow there by several times the mean, so the revolution-to-
+    # revolution scatter of the inflow at the stations is large and the march's standard error
+    # falls too slowly (here, Δψ = 15°, 2 turns for the time, μ = 0.15: 2.0e-2 after 20
+    # revolutions, scatter ~8 %). With the tip vortices seen by the stations through a core of
+    # at least c/2 = 0.04 R (station_core_radius) the scatter is ~3 % and the test's 1.2e-2 is
+    # met after 12 revolutions (measured); the wake's own motion is the same physical core.
+    coarse = dict(dpsi_deg=15.0, n_free_turns=2, core_radius0=0.008, progress=False)
+    common = dict(scheme="time_marching", max_revolutions=20, **coarse)
+    inputs = drees_wake_inputs(0.15)
+    with pytest.raises(WakeConvergenceError, match="did not settle"):
+        solve_wake(WakeSettings(average_tolerance=1.2e-2, **common), **inputs)
+    ds = solve_wake(
+        WakeSettings(station_core_radius=0.04, average_tolerance=1.2e-2, **common), **inputs
+    )
+    assert ds.inflow_residual.values[-1] < 1.2e-2
+    # the floor smooths the near passages only: the disk-mean inflow is the bare physical
+    # core's (averaged to a loose 3 %) within 10 % (measured −3.7 %; both are 17–22 % above
+    # the numerical core's, which is Glauert's within 0.4 %: a thin core induces more)
+    bare = solve_wake(WakeSettings(average_tolerance=3e-2, **common), **inputs)
+    assert disk_mean(ds) == pytest.approx(disk_mean(bare), rel=0.1)
+
+
+def test_station_core_below_the_vortex_core_changes_nothing(drees_wake_inputs):
+    # station_core_radius is a lower bound on the core the stations see: below every tip-vortex
+    # core (0.05 R here, growing with age) the inflow is the plain wake's, bitwise, by either
+    # scheme (the relaxation at μ = 0.3 evaluates the stations in a pass of their own then).
+    common = dict(dpsi_deg=30.0, n_free_turns=2, progress=False)
+    for mu in (0.15, 0.3):
+        inputs = drees_wake_inputs(mu)
+        plain = solve_wake(WakeSettings(**common), **inputs)
+        floored = solve_wake(WakeSettings(station_core_radius=0.04, **common), **inputs)
+        np.testing.assert_array_equal(floored.lambda_induced, plain.lambda_induced)
+        np.testing.assert_array_equal(floored.geometry, plain.geometry)
