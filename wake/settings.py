@@ -56,7 +56,20 @@ class WakeSettings:
         Δζ·r ≈ 0.09–0.17 R long at Δψ = 5–10°, and cores much smaller than that make the
         self-induction of the discretised filament unreliable and close vortex encounters
         stall the relaxation (measured at μ = 0.25: 0.02 R and 0.035 R do not converge in 60
-        iterations, 0.05 R converges in 9). Also the core of the blades' own vortices.
+        iterations, 0.05 R converges in 9). Also the core of the blades' own vortices unless
+        ``sheet_core_radius`` is given.
+    sheet_core_radius : float or None
+        Core radius of the blades' own vortices (bound vortex, near-wake trailers and shed
+        vortices, roll-up links, root vortex or distributed root trailers), units of R, no
+        growth. Allowed (0, 0.2]. Default None: ``core_radius0`` (the wake of before). For a
+        physical tip-vortex core keep these at a numerical core: the trailed sheet is
+        discretised into filaments one panel apart (≈ 0.04 R on the BO-105's 24 stations), and
+        cores much smaller than that spacing turn the sheet into separate thin vortices; a tip
+        vortex crossing the rigid root wake then gets kicks of up to 0.3 ΩR (measured at
+        μ = 0.3, 10°, 0.008 R: markers 0.007–0.009 R from a root-vortex segment), and the
+        marched wake's revolutions scatter (measured at μ = 0.15, 10°, coupled trim, docs/
+        validation.md: the fifth outer iteration's wake did not settle in 120 revolutions with
+        0.008 R, its wakes took 4–19 with 0.05 R).
     station_core_radius : float or None
         Smallest core radius of the tip vortices (free and far wake) where their inflow at the
         blade stations is evaluated, units of R; the wake's own motion keeps their core
@@ -194,6 +207,7 @@ class WakeSettings:
     core: str = "vatistas"
     vatistas_n: float = 2.0
     core_radius0: float = 0.05
+    sheet_core_radius: float | None = None
     station_core_radius: float | None = None
     kinematic_viscosity: float = 1.49e-8
     squire_a1: float = 6.5e-5
@@ -244,8 +258,9 @@ class WakeSettings:
                 raise WakeInputError(f"{name} = {getattr(self, name)!r} is not one of {allowed}")
         check_core(self.core, self.vatistas_n)
         check_range("core_radius0", self.core_radius0, 0.0, 0.2, low_open=True)
-        if self.station_core_radius is not None:
-            check_range("station_core_radius", self.station_core_radius, 0.0, 0.2, low_open=True)
+        for name in ("sheet_core_radius", "station_core_radius"):
+            if getattr(self, name) is not None:
+                check_range(name, getattr(self, name), 0.0, 0.2, low_open=True)
         check_range("kinematic_viscosity", self.kinematic_viscosity, 0.0, 1e-4)
         check_range("squire_a1", self.squire_a1, 0.0, 1e-2)
         check_range("far_wake_length", self.far_wake_length, 0.0, 100.0, low_open=True)
@@ -266,6 +281,12 @@ class WakeSettings:
                 raise WakeInputError(f"{name} = {getattr(self, name)!r} must be True or False")
         if self.progress not in (None, True, False):
             raise WakeInputError(f"progress = {self.progress!r} must be True, False or None")
+
+    @property
+    def sheet_core(self):
+        """Core radius of the blades' own vortices, units of R: ``sheet_core_radius``, or
+        ``core_radius0`` when that is None."""
+        return self.core_radius0 if self.sheet_core_radius is None else self.sheet_core_radius
 
     @property
     def n_psi(self):

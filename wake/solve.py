@@ -80,7 +80,7 @@ class _RotorWake:
             edges,
             n_near,
             convection,
-            settings.core_radius0,
+            settings.sheet_core,
             settings.release_height,
             n_root,
             stride,
@@ -141,7 +141,7 @@ class _RotorWake:
             Induced inflow (ΩR, positive down) per unit Γ (ΩR²) at each station.
         """
         s, lat = self.settings, self.lattice
-        args = (edges, self.n_near, convection, s.core_radius0, s.release_height)
+        args = (edges, self.n_near, convection, s.sheet_core, s.release_height)
         start, end, base, core, _ = blade_vortex_segments(lat, gamma, peak, *args)
         out = np.empty((lat.n_psi, stations.shape[1], gamma.shape[1]))
         for k in range(gamma.shape[1]):  # (a change equal at every age sheds no vorticity)

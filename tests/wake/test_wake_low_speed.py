@@ -181,3 +181,21 @@ def test_station_core_below_the_vortex_core_changes_nothing(drees_wake_inputs):
         floored = solve_wake(WakeSettings(station_core_radius=0.04, **common), **inputs)
         np.testing.assert_array_equal(floored.lambda_induced, plain.lambda_induced)
         np.testing.assert_array_equal(floored.geometry, plain.geometry)
+
+
+def test_sheet_core_sets_the_blade_vortices_core_only(drees_wake_inputs):
+    # sheet_core_radius is the core of the blades' own vortices (bound, near wake, roll-up,
+    # root wake); None is core_radius0's, so naming that value changes nothing, bitwise, and
+    # another value leaves the tip vortex's core (Squire growth from core_radius0) as it was
+    # while moving the inflow (the near-wake trailers lie half a panel from the stations).
+    # (a few revolutions: the march's average need not settle for a bitwise comparison)
+    common = dict(dpsi_deg=30.0, n_free_turns=2, core_radius0=0.008, progress=False)
+    common.update(scheme="time_marching", average_tolerance=1.0)
+    inputs = drees_wake_inputs(0.15)
+    plain = solve_wake(WakeSettings(**common), **inputs)
+    named = solve_wake(WakeSettings(sheet_core_radius=0.008, **common), **inputs)
+    np.testing.assert_array_equal(named.lambda_induced, plain.lambda_induced)
+    sheet = solve_wake(WakeSettings(sheet_core_radius=0.05, **common), **inputs)
+    np.testing.assert_array_equal(sheet.core_radius, plain.core_radius)
+    change = float(np.sqrt(((sheet.lambda_induced - plain.lambda_induced) ** 2).mean()))
+    assert change > 0.01 * float(plain.lambda_induced.mean())

@@ -309,6 +309,7 @@ def test_dataset_has_units_long_names_and_shapes(cruise):
         ("n_free_turns", 2.5),
         ("core", "scully"),
         ("core_radius0", 0.0),
+        ("sheet_core_radius", 0.0),
         ("station_core_radius", 0.0),
         ("station_core_radius", 0.3),
         ("relaxation", 1.5),
