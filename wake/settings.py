@@ -61,15 +61,13 @@ class WakeSettings:
     sheet_core_radius : float or None
         Core radius of the blades' own vortices (bound vortex, near-wake trailers and shed
         vortices, roll-up links, root vortex or distributed root trailers), units of R, no
-        growth. Allowed (0, 0.2]. Default None: ``core_radius0`` (the wake of before). For a
+        growth. Allowed (0, 0.2]. Default None: ``core_radius0`` (the wake of before). With a
         physical tip-vortex core keep these at a numerical core: the trailed sheet is
         discretised into filaments one panel apart (≈ 0.04 R on the BO-105's 24 stations), and
-        cores much smaller than that spacing turn the sheet into separate thin vortices; a tip
-        vortex crossing the rigid root wake then gets kicks of up to 0.3 ΩR (measured at
-        μ = 0.3, 10°, 0.008 R: markers 0.007–0.009 R from a root-vortex segment), and the
-        marched wake's revolutions scatter (measured at μ = 0.15, 10°, coupled trim, docs/
-        validation.md: the fifth outer iteration's wake did not settle in 120 revolutions with
-        0.008 R, its wakes took 4–19 with 0.05 R).
+        cores much smaller than that spacing turn it into separate thin vortices; a tip vortex
+        crossing the rigid root wake then gets kicks of up to 0.3 ΩR (measured at μ = 0.3,
+        10°, 0.008 R: tip markers 0.007–0.009 R from root-vortex segments). The physical
+        core of docs/rotor_file.md takes 0.05 R here.
     station_core_radius : float or None
         Smallest core radius of the tip vortices (free and far wake) where their inflow at the
         blade stations is evaluated, units of R; the wake's own motion keeps their core
@@ -78,11 +76,14 @@ class WakeSettings:
         0.1 c): a station stands for a blade section of chord c, whose lift follows the upwash
         over its chord, and a vortex passing within a chord of it is not resolved by the one
         point; with a 0.008 R core such a passage moves the inflow at that point by several
-        times the mean, and the time march's averaged inflow settles too slowly
-        (measured at μ = 0.15, Δψ = 10°, the rotor file's wake, for Γ of a Drees trim:
-        standard error 1.0e-2 after 60 revolutions without, 5e-3 met after 22 with 0.04 R =
-        c/2; docs/validation.md). It does not help the relaxation at μ = 0.3, which stalls on
-        the wake's own geometry (close tip-vortex passages), nor the geometry.
+        times the mean, and the time march's averaged inflow settles too slowly (measured at
+        μ = 0.15, Δψ = 10°, the rotor file's wake, for Γ of a Drees trim: standard error
+        1.0e-2 after 60 revolutions without, 5e-3 met after 22 with 0.04 R = c/2). The
+        coupled trim at μ = 0.15 (10°) with a 0.008 R core converges with this and
+        ``sheet_core_radius`` = 0.05 (13 outer iterations), with neither of them alone (the
+        march of one outer iteration does not settle; docs/validation.md). It does not make
+        the relaxation converge at μ = 0.3 for a fixed Γ, which stalls on the wake's own
+        geometry, nor change that geometry.
     kinematic_viscosity : float
         ν/(ΩR²) of the air; default 1.49e-8 (ν = 1.57e-4 ft²/s, Ω = 40.12 rad/s, R = 16.2 ft).
         Allowed [0, 1e-4].
