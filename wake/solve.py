@@ -103,13 +103,10 @@ class _RotorWake:
         self.core = np.concatenate([lattice.all_blades(tip_core), fixed_core], axis=1)
         self.station_core = self.core
         if settings.station_core_radius is not None:  # the tip vortices as the blade sees them
+            n_tip = lattice.n_blades * tip_core.shape[1]  # the free and far tip segments
             self.station_core = self.core.copy()
-            n_tip = lattice.n_blades * tip_core.shape[1]
-            np.maximum(
-                self.station_core[:, :n_tip],
-                settings.station_core_radius,
-                out=self.station_core[:, :n_tip],
-            )
+            floor = settings.station_core_radius
+            self.station_core[:, :n_tip] = np.maximum(self.core[:, :n_tip], floor)
 
     def marker_strength(self):
         """Tip-vortex strength at blade 0's markers, Γ_max at their release, zero before the
@@ -166,7 +163,8 @@ class _RotorWake:
     def row_velocity(self, points, markers, j, far_velocity, core=None):
         """Induced velocity (ΩR) at ``points`` (M, 3) of the wake at time ψ_j alone, its
         blades' markers the rows j + b·n_psi/N_b of ``markers`` and its far wake convected at
-        ``far_velocity`` (ΩR); shape (M, 3)."""
+        ``far_velocity`` (ΩR), its segments' core radii ``core`` (default :attr:`core`);
+        shape (M, 3)."""
         lat = self.lattice
         rows = (j + lat.blade_shift * np.arange(lat.n_blades)) % lat.n_psi
         far = lat.far_markers(markers, far_velocity, rows)
