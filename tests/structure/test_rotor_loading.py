@@ -3,10 +3,12 @@
 import dataclasses
 import math
 import pickle
+from pathlib import Path
 
 import pytest
 
 import aeroelastic
+from aeroelastic.aero.free_wake import wake_settings_from_rotor
 from aeroelastic.structure.rotor import DATA_DIR, SECTIONS, Rotor, load_rotor, rotor_from_dict
 
 BO105 = load_rotor("bo105")
@@ -131,6 +133,26 @@ def test_variants_are_validated_copies():
     uniform = BO105.uniform_blade()
     assert uniform.flexure.flap_stiffness_ratio == 1.0
     assert all(v == 0.0 for v in uniform.device_stiffness_nd.values())
+
+
+def test_the_documented_physical_core_loads_from_a_rotor_file(tmp_path):
+    # the [wake] keys of docs/rotor_file.md's physical core, read from the document itself so
+    # that it cannot drift from the code; a value out of range is refused naming its key
+    doc = (Path(__file__).parents[2] / "docs" / "rotor_file.md").read_text()
+    block = doc.split("### A physical tip-vortex core")[1].split("```toml\n")[1].split("```")[0]
+    lines = (DATA_DIR / "bo105.toml").read_text().splitlines(keepends=True)
+    text = "".join(line for line in lines if not line.startswith("core_radius0"))  # [wake] last
+    path = tmp_path / "physical_core.toml"
+    path.write_text(text + block)
+    settings = wake_settings_from_rotor(load_rotor(path))
+    assert (settings.core_radius0, settings.sheet_core, settings.station_core_radius) == (
+        0.008,
+        0.05,
+        0.04,
+    )
+    path.write_text(text + "station_core_radius = 0.5\n")
+    with pytest.raises(aeroelastic.RotorConfigError, match=r"\[wake\].*station_core_radius"):
+        load_rotor(path)
 
 
 def test_the_wake_table_passes_through_validated_and_other_tables_are_refused(tmp_path):
