@@ -155,6 +155,15 @@ def test_case_keys_are_stable_across_processes_and_change_with_every_input(bo105
     assert Case("other-name", solve, base).key == key  # the name labels, the inputs key
 
 
+def test_case_keys_change_with_the_model_version(monkeypatch):
+    # A default that moves results raises the version (aeroelastic/version.py): a resumed
+    # study must then recompute its cases, not load those of the model before.
+    case = Case("c", logged_square, {"x": 2.0})
+    key = case.key
+    monkeypatch.setattr("aeroelastic.app.studies.runner.__version__", "0.1.0-other")
+    assert case.key != key
+
+
 def test_bad_cases_are_refused():
     with pytest.raises(ValueError, match="case name = 'a/b'"):
         Case("a/b", solve, {})
