@@ -108,7 +108,8 @@ def blade_vortex_segments(
     shed : bool
         Add the near wake's shed vorticity: spanwise segments across each panel at the ages
         0 … ζ_nw (:func:`shed_strengths`), so that vortex lines are continuous at every node
-        of the sheet and of the roll-up.
+        of the sheet and of the roll-up (with ``distributed_root`` the inboard nodes at the
+        roll-up age are not closed: those trailers go on with the strength of their release).
     distributed_root : bool
         Beyond the roll-up, carry every trailer inboard of the peak on at its own radius over
         the ``n_root`` segments (a rigid, unrolled inboard sheet; edges never inboard of the

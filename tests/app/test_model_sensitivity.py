@@ -149,3 +149,24 @@ def test_tables_and_figure_of_the_flap_lag_optimum_alone(study):
     assert (verdicts.loc[needs_singles, "holds under"] == "-").all()
     assert (verdicts.loc[~needs_singles, "holds under"] != "-").all()
     assert isinstance(plots.plot_model_sensitivity(subset), Figure)
+
+
+def test_leishman_beddoes_with_the_free_wake_counts_the_near_shed_wake_once():
+    # The indicial lift deficiency is the near wake's shed vorticity: with the free wake its
+    # cases turn the wake's own off; every other case keeps the rotor (and its keys).
+    from aeroelastic.aero.free_wake import wake_settings_from_rotor
+    from aeroelastic.app.studies.model_sensitivity import option_rotor
+
+    rotor = load_rotor("bo105")
+    assert wake_settings_from_rotor(rotor).shed_wake
+    for label, (options, _) in SENSITIVITY_OPTIONS.items():
+        wake_rotor = option_rotor(rotor, options, "free-wake")
+        lb = label in ("leishman_beddoes", "kussner", "dynamic_stall", "all")
+        assert wake_settings_from_rotor(wake_rotor).shed_wake is not lb, label
+        if not lb:
+            assert wake_rotor is rotor
+        assert option_rotor(rotor, options, "drees") is rotor
+    lb_rotor = option_rotor(rotor, SENSITIVITY_OPTIONS["all"][0], "free-wake")
+    other = wake_settings_from_rotor(lb_rotor)
+    assert other.dpsi_deg == wake_settings_from_rotor(rotor).dpsi_deg  # the rest of [wake] kept
+    assert lb_rotor.name == rotor.name

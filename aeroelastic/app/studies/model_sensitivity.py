@@ -29,6 +29,7 @@ from aeroelastic.app.studies.cases import (
 )
 from aeroelastic.app.studies.runner import run_study
 from aeroelastic.response.options import ModelOptions
+from aeroelastic.structure.rotor import rotor_from_dict
 from aeroelastic.structure.damping import ModalDamping
 
 #: The structural damping of the damping option: 2 % of critical in every mode (a typical
@@ -138,7 +139,7 @@ def model_sensitivity_study(
     cases = [
         optimization(
             f"{option}.{devices}",
-            rotor,
+            option_rotor(rotor, SENSITIVITY_OPTIONS[option][0], inflow),
             mu,
             inflow,
             SENSITIVITY_DEVICES[devices][0],
@@ -179,6 +180,31 @@ def model_sensitivity_study(
         rotor=rotor.name,
     )
     return ds
+
+
+def option_rotor(rotor, options, inflow):
+    """The rotor an option's cases use: with Leishman-Beddoes and the free wake, the wake's
+    near shed vorticity off (``[wake] shed_wake = false``), since the indicial lift deficiency
+    already is the near wake's shed vorticity (docs/model.md §12); otherwise ``rotor`` itself,
+    so that the other cases keep their keys.
+
+    Parameters
+    ----------
+    rotor : Rotor
+    options : ModelOptions or None
+    inflow : str
+
+    Returns
+    -------
+    Rotor
+    """
+    if inflow != "free-wake" or options is None:
+        return rotor
+    if not isinstance(options.aerodynamics, LeishmanBeddoes):
+        return rotor
+    data = rotor.to_dict()
+    data["wake"] = {**data.get("wake", {}), "shed_wake": False}
+    return rotor_from_dict(data, source="model_sensitivity")
 
 
 def _paper_j_z(table):
