@@ -29,8 +29,8 @@ from aeroelastic.app.studies.cases import (
 )
 from aeroelastic.app.studies.runner import run_study
 from aeroelastic.response.options import ModelOptions
-from aeroelastic.structure.rotor import rotor_from_dict
 from aeroelastic.structure.damping import ModalDamping
+from aeroelastic.structure.rotor import rotor_from_dict
 
 #: The structural damping of the damping option: 2 % of critical in every mode (a typical
 #: hingeless-rotor blade figure; the paper gives none). The same in "all".
