@@ -33,6 +33,11 @@ import os
 import time
 from pathlib import Path
 
+# Numba's OpenMP threads otherwise spin for a while after each parallel loop, taking the cores
+# from the Taichi call that follows (M = N = 3e3: Taichi 653 M/s after Numba, 890 alone); with
+# them waiting passively Numba's own rate is unchanged (632 against 635 M/s, measured).
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 import numpy as np
 
 from wake.biot_savart import induced_velocity

@@ -26,7 +26,9 @@ thread: the per-segment kernel takes four, three of them with the roots |r1|, |r
 inverse root of |r1|²|r2|²(r_c⁴L⁴ + c2²) from multiplications, the fourth with three roots and
 a division; the chain kernel takes three, computes |P − node| once per node, the core root of
 two points by the unit and of the third by multiplications, and one division for all three (measured
-choices: ``benchmarks/README.md``). Both reach the NumPy reference to round-off of the
+choices: ``benchmarks/README.md``); where there are few groups of points they split the
+segments into blocks as well, each adding its part atomically, so that the threads share the
+work evenly. Both reach the NumPy reference to round-off of the
 largest velocity; the chain kernel's r0·r1 = r0·r2 + L² cancels near node j, so within
 1e-6 R of a node of a link with a small core (r_c = 1e-3 R) a velocity there is good to a few
 1e-12 of itself (measured; the kernel before: 4–9e-12), coreless links being no wake's.
@@ -61,6 +63,9 @@ _RSQRT_SEED = 0x5FE6EB50C7B537A9
 # (r_c = 0) segment 1 R long (1e-14 R of one 1e-14 R long, the shortest: _ZERO_LENGTH), within
 # far less with a core.
 _DIVISION_GUARD = 1e-100
+# Work split of the Vatistas n = 2 kernels (_segment_blocks).
+_MIN_TASKS = 1500
+_MAX_BLOCKS = 8
 
 
 def _as_batch(name, array, trailing):
@@ -314,12 +319,13 @@ def _load_points(pts: ti.template(), t, first, count: ti.template()):
 
 
 @ti.func
-def _store_points(out: ti.template(), t, first, v: ti.template()):
-    """Rows of v as points ``first`` … of batch t, those past the end left out."""
+def _add_points(out: ti.template(), t, first, v: ti.template()):
+    """Add the rows of v to points ``first`` … of batch t, those past the end left out
+    (atomically: the blocks of one group of points add to the same rows)."""
     for i in ti.static(range(v.n)):
         if first + i < out.shape[1]:
             for k in ti.static(range(3)):
-                out[t, first + i, k] = v[i, k]
+                ti.atomic_add(out[t, first + i, k], v[i, k])
 
 
 @ti.kernel
@@ -327,6 +333,7 @@ def _segment_kernel_vatistas2(
     pts: ti.types.ndarray(dtype=ti.f64, ndim=3),
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
     out: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    n_blocks: ti.i32,
 ):
     """Per-segment kernel, Vatistas n = 2, four points per thread. Points 0–2 take two square
     roots and no division per interaction,
@@ -336,10 +343,11 @@ def _segment_kernel_vatistas2(
     the inverse root from multiplications (:func:`_rsqrt`); point 3 takes the third root
     √(r_c⁴L⁴ + c2²) and a division instead, which moves work from the multipliers to the
     square-root unit: nine square roots and one division for four interactions."""
-    for t, quad in ti.ndrange(pts.shape[0], (pts.shape[1] + 3) // 4):
+    n_segments = table.shape[2]
+    for t, block, quad in ti.ndrange(pts.shape[0], n_blocks, (pts.shape[1] + 3) // 4):
         p = _load_points(pts, t, 4 * quad, 4)
         v = ti.Matrix.zero(ti.f64, 4, 3)
-        for j in range(table.shape[2]):
+        for j in range(block * n_segments // n_blocks, (block + 1) * n_segments // n_blocks):
             start = ti.Vector([table[t, 0, j], table[t, 1, j], table[t, 2, j]])
             r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
             coef, core_term = table[t, 6, j], table[t, 7, j]
@@ -363,7 +371,7 @@ def _segment_kernel_vatistas2(
                     cross[i, k] = c[k]
             for i, k in ti.static(ti.ndrange(4, 3)):
                 v[i, k] += s[i] * cross[i, k]
-        _store_points(out, t, 4 * quad, v)
+        _add_points(out, t, 4 * quad, v)
 
 
 @ti.kernel
@@ -371,6 +379,7 @@ def _chain_kernel_vatistas2(
     pts: ti.types.ndarray(dtype=ti.f64, ndim=3),
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
     out: ti.types.ndarray(dtype=ti.f64, ndim=3),
+    n_blocks: ti.i32,
 ):
     """Chain kernel, Vatistas n = 2, three points per thread. Link j joins node j to node j + 1;
     only r2 = P − node_(j+1) is formed (r0 × r1 = r0 × r2, r0·r1 = r0·r2 + L²) and |P − node|
@@ -384,15 +393,17 @@ def _chain_kernel_vatistas2(
     multiply–add would leave r0 × r2 a few ulps from zero over the guarded denominator and fail
     it by many orders: checked by injecting such an error). Zeroing the numerator at |r1| = 0
     instead costs 4 % of the kernel's rate (measured, one core, N = 1e4)."""
-    for t, triple in ti.ndrange(pts.shape[0], (pts.shape[1] + 2) // 3):
+    n_links = table.shape[2] - 1
+    for t, block, triple in ti.ndrange(pts.shape[0], n_blocks, (pts.shape[1] + 2) // 3):
         p = _load_points(pts, t, 3 * triple, 3)
         v = ti.Matrix.zero(ti.f64, 3, 3)
+        first, last = block * n_links // n_blocks, (block + 1) * n_links // n_blocks
         dist1 = ti.Vector([0.0, 0.0, 0.0])
         for i in ti.static(range(3)):
             r1 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]])
-            r1 -= ti.Vector([table[t, 0, 0], table[t, 1, 0], table[t, 2, 0]])
+            r1 -= ti.Vector([table[t, 0, first], table[t, 1, first], table[t, 2, first]])
             dist1[i] = ti.sqrt(r1.dot(r1))
-        for j in range(table.shape[2] - 1):
+        for j in range(first, last):
             node = ti.Vector([table[t, 0, j + 1], table[t, 1, j + 1], table[t, 2, j + 1]])
             r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
             coef, core_term, length2 = table[t, 6, j], table[t, 7, j], table[t, 8, j]
@@ -427,7 +438,15 @@ def _chain_kernel_vatistas2(
             )
             for i, k in ti.static(ti.ndrange(3, 3)):
                 v[i, k] += s[i] * cross[i, k]
-        _store_points(out, t, 3 * triple, v)
+        _add_points(out, t, 3 * triple, v)
+
+
+def _segment_blocks(n_groups):
+    """Blocks the segments of the Vatistas n = 2 kernels are split into: enough tasks
+    (groups of points × blocks, at least :data:`_MIN_TASKS`) for the threads to share the work
+    evenly. Measured (M = N = 3e3, two threads): 750 groups of four points scale from one
+    thread to two by 1.48, split in two by 2.0; at 3e4 the split changes nothing."""
+    return max(1, min(_MAX_BLOCKS, -(-_MIN_TASKS // max(n_groups, 1))))
 
 
 def _taichi(pts, a, b, g, rc, core, vatistas_n):
@@ -441,7 +460,10 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
     if not (pts.shape[1] and a.shape[1]):
         return out
     if core == "vatistas" and vatistas_n == 2.0:
-        (_chain_kernel_vatistas2 if chained else _segment_kernel_vatistas2)(pts, table, out)
+        kernel, per_group = (
+            (_chain_kernel_vatistas2, 3) if chained else (_segment_kernel_vatistas2, 4)
+        )
+        kernel(pts, table, out, _segment_blocks(pts.shape[0] * -(-pts.shape[1] // per_group)))
         return out
     kernel = _chain_kernel if chained else _segment_kernel
     kernel(pts, table, out, _MODEL_CODE[core], float(vatistas_n))

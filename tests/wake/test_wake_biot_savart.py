@@ -280,6 +280,37 @@ def test_point_counts_that_do_not_fill_the_last_group(chained):
         assert _rel_diff(v_ti, v_np) <= 1e-12
 
 
+
+@pytest.mark.parametrize("chained", [False, True])
+@pytest.mark.parametrize("min_tasks", [1, 40, 10_000])
+def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monkeypatch):
+    # The Vatistas n = 2 kernels split the segments into blocks when there are few groups of
+    # points (wake.biot_savart._segment_blocks), each block adding its part atomically; the
+    # chain kernel starts each block from |P - node| at its first node. One block, a few
+    # blocks with uneven lengths (29 links) and the most blocks against the reference.
+    import wake.biot_savart as biot_savart
+
+    monkeypatch.setattr(biot_savart, "_MIN_TASKS", min_tasks)
+    rng = np.random.default_rng(11)
+    if chained:
+        nodes = np.cumsum(rng.normal(scale=0.1, size=(30, 3)), axis=0)
+        start, end = nodes[:-1], nodes[1:]
+    else:
+        start = rng.normal(size=(29, 3))
+        end = start + 0.2 * rng.normal(size=(29, 3))
+    gamma = np.stack([rng.normal(size=29), rng.normal(size=29)])
+    if chained:  # the second batch the same filament walked backwards
+        start, end = np.stack([start, end[::-1]]), np.stack([end, start[::-1]])
+    else:
+        start, end = np.stack([start, start[::-1]]), np.stack([end, end[::-1]])
+    points = rng.normal(size=(2, 25, 3))  # two batches, partial last groups of 3 and 4
+    groups = 2 * (9 if chained else 7)
+    blocks = biot_savart._segment_blocks(groups)
+    assert blocks == {1: 1, 40: 3, 10_000: biot_savart._MAX_BLOCKS}[min_tasks]
+    v_ti = induced_velocity(points, start, end, gamma, 0.05)
+    v_np = induced_velocity(points, start, end, gamma, 0.05, backend="numpy")
+    assert _rel_diff(v_ti, v_np) <= 1e-12
+
 def test_taichi_thread_count_from_the_environment():
     # ROTORVIB_TAICHI_THREADS=1 (the one-core benchmark) gives the same velocities; a value that
     # is not a positive integer is refused by name. Fresh processes: Taichi starts once each.
