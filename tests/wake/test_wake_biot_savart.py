@@ -280,7 +280,6 @@ def test_point_counts_that_do_not_fill_the_last_group(chained):
         assert _rel_diff(v_ti, v_np) <= 1e-12
 
 
-
 @pytest.mark.parametrize("chained", [False, True])
 @pytest.mark.parametrize("min_tasks", [1, 40, 10_000])
 def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monkeypatch):
@@ -310,6 +309,7 @@ def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monk
     v_ti = induced_velocity(points, start, end, gamma, 0.05)
     v_np = induced_velocity(points, start, end, gamma, 0.05, backend="numpy")
     assert _rel_diff(v_ti, v_np) <= 1e-12
+
 
 def test_taichi_thread_count_from_the_environment():
     # ROTORVIB_TAICHI_THREADS=1 (the one-core benchmark) gives the same velocities; a value that
