@@ -25,13 +25,14 @@ The Vatistas n = 2 kernels, the wake's production case, balance the two with sev
 thread: the per-segment kernel takes four, three of them with the roots |r1|, |r2| and the
 inverse root of |r1|²|r2|²(r_c⁴L⁴ + c2²) from multiplications, the fourth with three roots and
 a division; the chain kernel takes three, computes |P − node| once per node, the core root of
-two points by the unit and of the third by multiplications, and one division for all three (measured
-choices: ``benchmarks/README.md``); where there are few groups of points they split the
-segments into blocks as well, each adding its part atomically, so that the threads share the
-work evenly. Both reach the NumPy reference to round-off of the
-largest velocity; the chain kernel's r0·r1 = r0·r2 + L² cancels near node j, so within
-1e-6 R of a node of a link with a small core (r_c = 1e-3 R) a velocity there is good to a few
-1e-12 of itself (measured; the kernel before: 4–9e-12), coreless links being no wake's.
+two points by the unit and of the third by multiplications, and one division for all three
+(measured choices: ``benchmarks/README.md``). Where there are few groups of points they split
+the segments into blocks as well, so that the threads share the work evenly; the blocks' parts
+are summed in a fixed order, so that a result does not depend on the threads' timing. Both
+reach the NumPy reference to round-off of the largest velocity; the chain kernel's
+r0·r1 = r0·r2 + L² cancels near node j, so within 1e-6 R of a node of a link with a small core
+(r_c = 1e-3 R) a velocity there is good to a few 1e-12 of itself (measured; the kernel before:
+4–9e-12), coreless links being no wake's.
 """
 
 import numpy as np
@@ -319,21 +320,21 @@ def _load_points(pts: ti.template(), t, first, count: ti.template()):
 
 
 @ti.func
-def _add_points(out: ti.template(), t, first, v: ti.template()):
-    """Add the rows of v to points ``first`` … of batch t, those past the end left out
-    (atomically: the blocks of one group of points add to the same rows)."""
+def _store_points(out: ti.template(), t, block, first, v: ti.template()):
+    """Rows of v as points ``first`` … of batch t and segment block ``block``, those past the
+    end left out (each block writes its own part: summed in a fixed order afterwards, so that
+    the result does not depend on the threads' timing, as atomic additions would)."""
     for i in ti.static(range(v.n)):
-        if first + i < out.shape[1]:
+        if first + i < out.shape[2]:
             for k in ti.static(range(3)):
-                ti.atomic_add(out[t, first + i, k], v[i, k])
+                out[t, block, first + i, k] = v[i, k]
 
 
 @ti.kernel
 def _segment_kernel_vatistas2(
     pts: ti.types.ndarray(dtype=ti.f64, ndim=3),
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    out: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    n_blocks: ti.i32,
+    out: ti.types.ndarray(dtype=ti.f64, ndim=4),
 ):
     """Per-segment kernel, Vatistas n = 2, four points per thread. Points 0–2 take two square
     roots and no division per interaction,
@@ -343,7 +344,7 @@ def _segment_kernel_vatistas2(
     the inverse root from multiplications (:func:`_rsqrt`); point 3 takes the third root
     √(r_c⁴L⁴ + c2²) and a division instead, which moves work from the multipliers to the
     square-root unit: nine square roots and one division for four interactions."""
-    n_segments = table.shape[2]
+    n_segments, n_blocks = table.shape[2], out.shape[1]
     for t, block, quad in ti.ndrange(pts.shape[0], n_blocks, (pts.shape[1] + 3) // 4):
         p = _load_points(pts, t, 4 * quad, 4)
         v = ti.Matrix.zero(ti.f64, 4, 3)
@@ -371,15 +372,14 @@ def _segment_kernel_vatistas2(
                     cross[i, k] = c[k]
             for i, k in ti.static(ti.ndrange(4, 3)):
                 v[i, k] += s[i] * cross[i, k]
-        _add_points(out, t, 4 * quad, v)
+        _store_points(out, t, block, 4 * quad, v)
 
 
 @ti.kernel
 def _chain_kernel_vatistas2(
     pts: ti.types.ndarray(dtype=ti.f64, ndim=3),
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    out: ti.types.ndarray(dtype=ti.f64, ndim=3),
-    n_blocks: ti.i32,
+    out: ti.types.ndarray(dtype=ti.f64, ndim=4),
 ):
     """Chain kernel, Vatistas n = 2, three points per thread. Link j joins node j to node j + 1;
     only r2 = P − node_(j+1) is formed (r0 × r1 = r0 × r2, r0·r1 = r0·r2 + L²) and |P − node|
@@ -393,7 +393,7 @@ def _chain_kernel_vatistas2(
     multiply–add would leave r0 × r2 a few ulps from zero over the guarded denominator and fail
     it by many orders: checked by injecting such an error). Zeroing the numerator at |r1| = 0
     instead costs 4 % of the kernel's rate (measured, one core, N = 1e4)."""
-    n_links = table.shape[2] - 1
+    n_links, n_blocks = table.shape[2] - 1, out.shape[1]
     for t, block, triple in ti.ndrange(pts.shape[0], n_blocks, (pts.shape[1] + 2) // 3):
         p = _load_points(pts, t, 3 * triple, 3)
         v = ti.Matrix.zero(ti.f64, 3, 3)
@@ -438,7 +438,7 @@ def _chain_kernel_vatistas2(
             )
             for i, k in ti.static(ti.ndrange(3, 3)):
                 v[i, k] += s[i] * cross[i, k]
-        _add_points(out, t, 3 * triple, v)
+        _store_points(out, t, block, 3 * triple, v)
 
 
 def _segment_blocks(n_groups):
@@ -463,8 +463,10 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
         kernel, per_group = (
             (_chain_kernel_vatistas2, 3) if chained else (_segment_kernel_vatistas2, 4)
         )
-        kernel(pts, table, out, _segment_blocks(pts.shape[0] * -(-pts.shape[1] // per_group)))
-        return out
+        blocks = _segment_blocks(pts.shape[0] * -(-pts.shape[1] // per_group))
+        parts = np.empty((pts.shape[0], blocks, *pts.shape[1:]))
+        kernel(pts, table, parts)
+        return parts[:, 0] if blocks == 1 else parts.sum(axis=1)
     kernel = _chain_kernel if chained else _segment_kernel
     kernel(pts, table, out, _MODEL_CODE[core], float(vatistas_n))
     return out

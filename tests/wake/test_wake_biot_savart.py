@@ -284,7 +284,7 @@ def test_point_counts_that_do_not_fill_the_last_group(chained):
 @pytest.mark.parametrize("min_tasks", [1, 40, 10_000])
 def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monkeypatch):
     # The Vatistas n = 2 kernels split the segments into blocks when there are few groups of
-    # points (wake.biot_savart._segment_blocks), each block adding its part atomically; the
+    # points (wake.biot_savart._segment_blocks), each block writing its own part; the
     # chain kernel starts each block from |P - node| at its first node. One block, a few
     # blocks with uneven lengths (29 links) and the most blocks against the reference.
     import wake.biot_savart as biot_savart
@@ -309,6 +309,9 @@ def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monk
     v_ti = induced_velocity(points, start, end, gamma, 0.05)
     v_np = induced_velocity(points, start, end, gamma, 0.05, backend="numpy")
     assert _rel_diff(v_ti, v_np) <= 1e-12
+    # the blocks' parts are summed in a fixed order: the same bits whatever the threads did
+    for _ in range(5):
+        assert np.array_equal(induced_velocity(points, start, end, gamma, 0.05), v_ti)
 
 
 def test_taichi_thread_count_from_the_environment():

@@ -154,8 +154,11 @@ def test_station_core_lets_the_march_settle_with_a_physical_core(drees_wake_inpu
     # revolutions, scatter ~8 %). With the tip vortices seen by the stations through a core of
     # at least c/2 = 0.04 R (station_core_radius) the scatter is ~3 % and the test's 1.2e-2 is
     # met after 12 revolutions (measured); the wake's own motion is the same physical core.
+    # Measured with the near wake's shed vorticity off (the default before issue 11): at this
+    # coarse resolution its shed vortices smooth the bare core's scatter enough for 1.2e-2 in
+    # 20 revolutions, so the contrast is a setting of the test, not of the wake.
     coarse = dict(dpsi_deg=15.0, n_free_turns=2, core_radius0=0.008, progress=False)
-    common = dict(scheme="time_marching", max_revolutions=20, **coarse)
+    common = dict(scheme="time_marching", max_revolutions=20, shed_wake=False, **coarse)
     inputs = drees_wake_inputs(0.15)
     with pytest.raises(WakeConvergenceError, match="did not settle"):
         solve_wake(WakeSettings(average_tolerance=1.2e-2, **common), **inputs)
