@@ -442,7 +442,7 @@ def _chain_kernel_vatistas2(
 
 
 def _segment_blocks(n_groups):
-    """Blocks the segments of the Vatistas n = 2 kernels are split into: enough tasks
+    """Blocks the segments of the Vatistas n = 2 kernels are split into: enough tasks per batch
     (groups of points × blocks, at least :data:`_MIN_TASKS`) for the threads to share the work
     evenly. Measured (M = N = 3e3, two threads): 750 groups of four points scale from one
     thread to two by 1.48, split in two by 2.0; at 3e4 the split changes nothing."""
@@ -463,7 +463,8 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
         kernel, per_group = (
             (_chain_kernel_vatistas2, 3) if chained else (_segment_kernel_vatistas2, 4)
         )
-        blocks = _segment_blocks(pts.shape[0] * -(-pts.shape[1] // per_group))
+        # from one batch's groups: a batch's result does not depend on the others in the call
+        blocks = _segment_blocks(-(-pts.shape[1] // per_group))
         parts = np.empty((pts.shape[0], blocks, *pts.shape[1:]))
         kernel(pts, table, parts)
         return parts[:, 0] if blocks == 1 else parts.sum(axis=1)

@@ -127,9 +127,11 @@ class WakeSettings:
         time per march revolution (measured at μ = 0.10, Δψ = 10°, 4 turns).
     shed_wake : bool
         Add the shed vorticity (∂Γ/∂ψ) of the near wake, spanwise vortices across the sheet at
-        every age up to the roll-up, so that vortex lines are continuous in ψ as well as r
-        (:func:`wake.blade_vortices.shed_strengths`). Default True: the lift deficiency of the
-        near and returning wake that a quasi-steady lifting line lacks (docs/validation.md,
+        every age up to the roll-up, so that vortex lines are continuous in ψ as well as r over
+        the sheet (:func:`wake.blade_vortices.shed_strengths`; with the distributed inboard
+        wake the inboard nodes at the roll-up age stay unclosed, docs/validation.md). Default
+        True: the lift deficiency of the near and returning wake that a quasi-steady lifting
+        line lacks (docs/validation.md,
         "Effect of the shed wake": at μ = 0.3, Δψ = 5° and the BO-105's 60° near wake, the
         4/rev M_x, M_y −2.2 and −3.5,
         M_z +2.6 points of M_z0; the coupled trim converges with it from hover to μ = 0.40).

@@ -303,9 +303,9 @@ def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monk
     else:
         start, end = np.stack([start, start[::-1]]), np.stack([end, end[::-1]])
     points = rng.normal(size=(2, 25, 3))  # two batches, partial last groups of 3 and 4
-    groups = 2 * (9 if chained else 7)
+    groups = 9 if chained else 7  # per batch
     blocks = biot_savart._segment_blocks(groups)
-    assert blocks == {1: 1, 40: 3, 10_000: biot_savart._MAX_BLOCKS}[min_tasks]
+    assert blocks == {1: 1, 40: 5 if chained else 6, 10_000: biot_savart._MAX_BLOCKS}[min_tasks]
     v_ti = induced_velocity(points, start, end, gamma, 0.05)
     v_np = induced_velocity(points, start, end, gamma, 0.05, backend="numpy")
     assert _rel_diff(v_ti, v_np) <= 1e-12
