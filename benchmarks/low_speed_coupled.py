@@ -4,7 +4,7 @@
     python benchmarks/low_speed_coupled.py [--dpsi 10] [--root-wake auto] [--mus 0.05 0.1 0.15]
         [--reference-root-wake distributed]
 
-The BO-105 rotor file with its ``[wake]`` Δψ replaced by ``--dpsi`` and ``root_wake`` by
+The BO-105 rotor with its ``[wake]`` Δψ replaced by ``--dpsi`` and ``root_wake`` by
 ``--root-wake``, the default solver settings, the speed sweep's points
 (:func:`aeroelastic.app.studies.speed_sweep_study`, one worker: the times are comparable
 within one run). A point that does not converge is printed with its error.
@@ -13,26 +13,17 @@ it (a baseline of the same inboard-wake model as the low-speed points).
 """
 
 import argparse
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
 from aeroelastic.app.studies import speed_sweep_study
 from aeroelastic.app.studies.cases import index_against
-from aeroelastic.structure.rotor import DATA_DIR
+from aeroelastic.structure.rotor import load_rotor
 
 
-def rotor_file(folder, dpsi, root_wake):
-    """A copy of the BO-105 rotor file with the ``[wake]`` Δψ and root wake replaced (its name
-    after the root wake)."""
-    text = (DATA_DIR / "bo105.toml").read_text()
-    head, wake = text.split("\n[wake]", 1)
-    lines = [line for line in wake.splitlines() if not line.startswith("dpsi_deg")]
-    lines[1:1] = [f"dpsi_deg = {dpsi!r}", f'root_wake = "{root_wake}"']
-    path = Path(folder) / f"bo105_{root_wake}.toml"
-    path.write_text(head + "\n[wake]" + "\n".join(lines) + "\n")
-    return path
+def wake_variant(dpsi, root_wake):
+    """The BO-105 rotor with its ``[wake]`` Δψ and root wake replaced."""
+    return load_rotor("bo105").with_changes(wake={"dpsi_deg": dpsi, "root_wake": root_wake})
 
 
 def main():
@@ -42,22 +33,21 @@ def main():
     parser.add_argument("--mus", type=float, nargs="+", default=[0.05, 0.10, 0.15])
     parser.add_argument("--reference-root-wake", help="also J_z on a mu = 0.30 of this root wake")
     args = parser.parse_args()
-    with tempfile.TemporaryDirectory() as folder:
-        path = rotor_file(folder, args.dpsi, args.root_wake)
-        ds = speed_sweep_study(path, args.mus, "free-wake", max_workers=1)
-        ds = ds.sel(inflow="free-wake")
-        z = ds.nb_loads.stack(output=("component", "part"))
-        if args.reference_root_wake:
-            path = rotor_file(folder, args.dpsi, args.reference_root_wake)
-            reference = speed_sweep_study(path, [0.3], "free-wake", max_workers=1)
-            reference = reference.sel(inflow="free-wake", mu=0.3)
-            z_reference = reference.nb_loads.stack(output=("component", "part"))
-            other = index_against(z, z_reference)
-            print(f"J_z on the mu = 0.30 point with root_wake = {args.reference_root_wake}:")
-            for mu in ds.mu.values:
-                print(f"{mu:.2f}  {float(other.sel(mu=mu)):7.2f}")
-            loads = " ".join(f"{v:5.2f}" for v in reference.hub_vibration.values)
-            print(f"its 4/rev (%): {loads}")
+    rotor = wake_variant(args.dpsi, args.root_wake)
+    ds = speed_sweep_study(rotor, args.mus, "free-wake", max_workers=1)
+    ds = ds.sel(inflow="free-wake")
+    z = ds.nb_loads.stack(output=("component", "part"))
+    if args.reference_root_wake:
+        rotor = wake_variant(args.dpsi, args.reference_root_wake)
+        reference = speed_sweep_study(rotor, [0.3], "free-wake", max_workers=1)
+        reference = reference.sel(inflow="free-wake", mu=0.3)
+        z_reference = reference.nb_loads.stack(output=("component", "part"))
+        other = index_against(z, z_reference)
+        print(f"J_z on the mu = 0.30 point with root_wake = {args.reference_root_wake}:")
+        for mu in ds.mu.values:
+            print(f"{mu:.2f}  {float(other.sel(mu=mu)):7.2f}")
+        loads = " ".join(f"{v:5.2f}" for v in reference.hub_vibration.values)
+        print(f"its 4/rev (%): {loads}")
     print(f"dpsi = {args.dpsi:g} deg, root_wake = {args.root_wake}")
     print(
         "mu    outer its  wake its    s   4/rev Fx Fy Fz Mx My Mz (%)         J_z   controls (deg)"

@@ -1,7 +1,7 @@
 """The coupled free-wake trim with a physical tip-vortex core (issue 11, item 1).
 
 Not a benchmark (``run_all.py`` runs ``bench_*.py`` only) and not a test: the measurement
-behind ``WakeSettings.station_core_radius``. The BO-105 rotor file with its ``[wake]`` table's
+behind ``WakeSettings.station_core_radius``. The BO-105 rotor with its ``[wake]`` table's
 ``dpsi_deg`` replaced and the given ``key=value`` settings added, solved by
 ``aeroelastic.solve(..., "free-wake")`` at each μ: outer iterations, wake iterations (relaxation
 iterations or march revolutions), time, the N_b/rev hub loads (% of F_z⁰ / M_z⁰). A point that
@@ -12,32 +12,23 @@ does not converge is printed with its error.
 """
 
 import argparse
-import tempfile
 import time
 import tomllib
-from pathlib import Path
 
 import numpy as np
 
 import aeroelastic
 from aeroelastic.errors import ConvergenceError
 from aeroelastic.flight import FlightCondition
-from aeroelastic.structure.rotor import DATA_DIR
+from aeroelastic.structure.rotor import load_rotor
 from wake.errors import WakeConvergenceError
 
 
-def rotor_file(folder, dpsi, settings):
-    """A copy of the BO-105 rotor file with ``[wake]`` Δψ and ``settings`` (TOML values as
-    strings, by key) replacing the file's."""
-    text = (DATA_DIR / "bo105.toml").read_text()
-    head, wake = text.split("\n[wake]", 1)
-    changed = {"dpsi_deg": repr(dpsi), **settings}
-    lines = [line for line in wake.splitlines() if line.split("=")[0].strip() not in changed]
-    lines[1:1] = [f"{key} = {value}" for key, value in changed.items()]
-    path = Path(folder) / "bo105_core.toml"
-    path.write_text(head + "\n[wake]" + "\n".join(lines) + "\n")
-    tomllib.loads(path.read_text())  # a malformed value fails here, naming the line
-    return path
+def wake_variant(dpsi, settings):
+    """The BO-105 rotor with its ``[wake]`` Δψ and ``settings`` (TOML values as strings, by
+    key) replaced; a malformed value fails here, naming its line."""
+    values = tomllib.loads("".join(f"{key} = {value}\n" for key, value in settings.items()))
+    return load_rotor("bo105").with_changes(wake={"dpsi_deg": dpsi, **values})
 
 
 def main():
@@ -47,23 +38,22 @@ def main():
     parser.add_argument("settings", nargs="*", help="[wake] key=value (TOML values)")
     args = parser.parse_args()
     settings = dict(item.split("=", 1) for item in args.settings)
-    with tempfile.TemporaryDirectory() as folder:
-        path = rotor_file(folder, args.dpsi, settings)
-        for mu in args.mus:
-            start = time.perf_counter()
-            try:
-                ds = aeroelastic.solve(path, FlightCondition(mu=mu), "free-wake")
-            except (WakeConvergenceError, ConvergenceError) as error:
-                print(f"mu {mu}: no solution after {time.perf_counter() - start:.0f} s: {error}")
-                continue
-            wake_iterations = np.asarray(ds.coupling_wake_iterations)
-            loads = ds.hub_vibration.to_series().round(2).to_dict()
-            print(
-                f"mu {mu}: {wake_iterations.size} outer iterations, "
-                f"{int(wake_iterations.sum())} wake iterations, "
-                f"{time.perf_counter() - start:.0f} s\n  N_b/rev hub loads [%] {loads}",
-                flush=True,
-            )
+    rotor = wake_variant(args.dpsi, settings)
+    for mu in args.mus:
+        start = time.perf_counter()
+        try:
+            ds = aeroelastic.solve(rotor, FlightCondition(mu=mu), "free-wake")
+        except (WakeConvergenceError, ConvergenceError) as error:
+            print(f"mu {mu}: no solution after {time.perf_counter() - start:.0f} s: {error}")
+            continue
+        wake_iterations = np.asarray(ds.coupling_wake_iterations)
+        loads = ds.hub_vibration.to_series().round(2).to_dict()
+        print(
+            f"mu {mu}: {wake_iterations.size} outer iterations, "
+            f"{int(wake_iterations.sum())} wake iterations, "
+            f"{time.perf_counter() - start:.0f} s\n  N_b/rev hub loads [%] {loads}",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -445,7 +445,8 @@ def _segment_blocks(n_groups):
     """Blocks the segments of the Vatistas n = 2 kernels are split into: enough tasks per batch
     (groups of points × blocks, at least :data:`_MIN_TASKS`) for the threads to share the work
     evenly. Measured (M = N = 3e3, two threads): 750 groups of four points scale from one
-    thread to two by 1.48, split in two by 2.0; at 3e4 the split changes nothing."""
+    thread to two by only 1.48; split in two, the segment kernel runs 883–896 M/s against
+    653; at 3e4 the split changes nothing (benchmarks/README.md)."""
     return max(1, min(_MAX_BLOCKS, -(-_MIN_TASKS // max(n_groups, 1))))
 
 
@@ -456,9 +457,8 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
     chained = a.shape[1] > 1 and np.mean(np.all(a[:, 1:] == b[:, :-1], axis=(0, 2))) >= 0.5
     build = chain_table if chained else segment_table
     table = build(a, b, g, rc, core, vatistas_n)
-    out = np.zeros_like(pts)
     if not (pts.shape[1] and a.shape[1]):
-        return out
+        return np.zeros_like(pts)
     if core == "vatistas" and vatistas_n == 2.0:
         kernel, per_group = (
             (_chain_kernel_vatistas2, 3) if chained else (_segment_kernel_vatistas2, 4)
@@ -468,6 +468,7 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
         parts = np.empty((pts.shape[0], blocks, *pts.shape[1:]))
         kernel(pts, table, parts)
         return parts[:, 0] if blocks == 1 else parts.sum(axis=1)
+    out = np.zeros_like(pts)
     kernel = _chain_kernel if chained else _segment_kernel
     kernel(pts, table, out, _MODEL_CODE[core], float(vatistas_n))
     return out

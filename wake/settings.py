@@ -131,11 +131,10 @@ class WakeSettings:
         the sheet (:func:`wake.blade_vortices.shed_strengths`; with the distributed inboard
         wake the inboard nodes at the roll-up age stay unclosed, docs/validation.md). Default
         True: the lift deficiency of the near and returning wake that a quasi-steady lifting
-        line lacks (docs/validation.md,
-        "Effect of the shed wake": at μ = 0.3, Δψ = 5° and the BO-105's 60° near wake, the
-        4/rev M_x, M_y −2.2 and −3.5,
-        M_z +2.6 points of M_z0; the coupled trim converges with it from hover to μ = 0.40).
-        False gives the wake of the studies measured before it was the default.
+        line lacks (docs/validation.md, "Effect of the shed wake": at μ = 0.3, Δψ = 5° and
+        the BO-105's 60° near wake, the 4/rev M_x, M_y −2.2 and −3.5, M_z +2.6 points of
+        M_z0; the coupled trim converges with it from hover to μ = 0.40). False gives the
+        wake of the studies measured before it was the default.
     release_radius : float
         Blade tip radius, the outer edge of the bound vortex, units of R. The tip vortex rolls
         up at Betz's radius of the outboard trailed vorticity (this radius when Γ only drops at

@@ -842,13 +842,8 @@ def _percentage_up_to(top, of=""):
 @command("control-loop", help="closed-loop adaptive stiffness control, step by step")
 def control_loop_command(parser):
     from aeroelastic.aero.inflow import INFLOW_MODELS
-    from aeroelastic.app.studies.closed_loop import (
-        INITIAL_TRANSFERS,
-        MAX_DITHER_PERCENT,
-        MAX_SEED,
-        STEPS,
-    )
-    from aeroelastic.control.closed_loop import DEFAULT_ALPHA
+    from aeroelastic.app.studies.closed_loop import INITIAL_TRANSFERS, MAX_DITHER_PERCENT, STEPS
+    from aeroelastic.control.closed_loop import DEFAULT_ALPHA, MAX_SEED
 
     _add_rotor_argument(parser)
     parser.add_argument("--mu", type=float, required=True, help="advance ratio, 0 to 0.5")

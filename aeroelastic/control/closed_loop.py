@@ -87,6 +87,18 @@ class LoopHistory:
         )
 
 
+#: Largest seed: numpy's generators take any integer >= 0, netCDF attributes hold int64.
+MAX_SEED = 2**63 - 1
+
+
+def check_seed(seed, name="seed"):
+    """A generator seed, an integer in [0, :data:`MAX_SEED`] (``name`` for the message)."""
+    integer = isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
+    if not (integer and 0 <= seed <= MAX_SEED):
+        raise InputError(f"{name} = {seed!r}: must be an integer in [0, 2**63 - 1]")
+    return int(seed)
+
+
 @dataclass(frozen=True)
 class Dither:
     """Persistent excitation for the identification: d_k = a ∘ s_k, s_k random signs (±1).
@@ -111,10 +123,7 @@ class Dither:
         amplitude = np.array(self.amplitude, dtype=float, ndmin=1)
         if amplitude.ndim != 1 or not np.all(np.isfinite(amplitude) & (amplitude >= 0.0)):
             raise InputError(f"dither amplitude {self.amplitude!r}: must be finite and >= 0")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)):
-            raise InputError(f"dither seed = {self.seed!r}: must be an integer")
-        if self.seed < 0:
-            raise InputError(f"dither seed = {self.seed!r}: must be >= 0")
+        check_seed(self.seed, "dither seed")
         object.__setattr__(self, "amplitude", amplitude)
 
     def __call__(self, step):

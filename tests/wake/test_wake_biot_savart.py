@@ -259,18 +259,22 @@ def test_multiply_only_inverse_root_is_exact_to_round_off():
     assert np.abs(y * np.sqrt(x) - 1).max() <= 4 * np.finfo(float).eps
 
 
+def _chain_or_random_segments(rng, chained):
+    """29 segments: one chained filament (a random walk of 30 nodes) or random ones."""
+    if chained:
+        nodes = np.cumsum(rng.normal(scale=0.1, size=(30, 3)), axis=0)
+        return nodes[:-1], nodes[1:]
+    start = rng.normal(size=(29, 3))
+    return start, start + 0.2 * rng.normal(size=(29, 3))
+
+
 @pytest.mark.parametrize("chained", [False, True])
 def test_point_counts_that_do_not_fill_the_last_group(chained):
     # The Vatistas n = 2 kernels take points in fours (segments) or threes (chains); a last
     # group that is not full repeats its last point and must write nothing more. Every count
     # from 1 to 7 (every remainder of both) against the reference.
     rng = np.random.default_rng(10)
-    if chained:
-        nodes = np.cumsum(rng.normal(scale=0.1, size=(30, 3)), axis=0)
-        start, end = nodes[:-1], nodes[1:]
-    else:
-        start = rng.normal(size=(29, 3))
-        end = start + 0.2 * rng.normal(size=(29, 3))
+    start, end = _chain_or_random_segments(rng, chained)
     gamma = rng.normal(size=29)
     points = rng.normal(size=(7, 3))
     for m in range(1, 8):
@@ -291,12 +295,7 @@ def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monk
 
     monkeypatch.setattr(biot_savart, "_MIN_TASKS", min_tasks)
     rng = np.random.default_rng(11)
-    if chained:
-        nodes = np.cumsum(rng.normal(scale=0.1, size=(30, 3)), axis=0)
-        start, end = nodes[:-1], nodes[1:]
-    else:
-        start = rng.normal(size=(29, 3))
-        end = start + 0.2 * rng.normal(size=(29, 3))
+    start, end = _chain_or_random_segments(rng, chained)
     gamma = np.stack([rng.normal(size=29), rng.normal(size=29)])
     if chained:  # the second batch the same filament walked backwards
         start, end = np.stack([start, end[::-1]]), np.stack([end, start[::-1]])

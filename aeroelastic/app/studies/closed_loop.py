@@ -29,6 +29,7 @@ from aeroelastic.control.closed_loop import (
     DEFAULT_ALPHA,
     Dither,
     check_alpha,
+    check_seed,
     check_steps,
     finite_difference_transfer,
     run_closed_loop,
@@ -67,17 +68,6 @@ PERTURBATION = 0.01
 #: random-sign dither moves K/K̄ by at most 2√2 a, so 25 % alone cannot take K(ψ) to zero;
 #: a dither is meant to be small (2-4 % in docs/validation.md).
 MAX_DITHER_PERCENT = 25.0
-
-#: Largest seed: numpy's generators take any integer >= 0, netCDF attributes hold int64.
-MAX_SEED = 2**63 - 1
-
-
-def check_seed(seed):
-    """The noise and dither seed, an integer in [0, MAX_SEED]."""
-    integer = isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
-    if not (integer and 0 <= seed <= MAX_SEED):
-        raise InputError(f"seed = {seed!r}: must be an integer in [0, 2**63 - 1]")
-    return int(seed)
 
 
 def parse_mu_changes(changes):
