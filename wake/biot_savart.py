@@ -103,13 +103,15 @@ def _check_inputs(points, seg_start, seg_end, gamma, core_radius):
             f"gamma {gamma!r:.40} and core_radius {core_radius!r:.40} must be numbers that "
             f"broadcast to the segments' shape {shape}"
         ) from None
-    for name, arr in (("points", pts), ("seg_start", a), ("seg_end", b), ("gamma", g)):
-        if not np.all(np.isfinite(arr)):
-            raise WakeInputError(f"{name} contains non-finite values")
+    if not np.all(np.isfinite(g)):
+        raise WakeInputError("gamma contains non-finite values")
     for name, arr in (("points", pts), ("seg_start", a), ("seg_end", b)):
-        if arr.size and np.abs(arr).max() > MAX_COORDINATE:
+        largest = np.abs(arr).max() if arr.size else 0.0  # NaN or inf where any is
+        if not np.isfinite(largest):
+            raise WakeInputError(f"{name} contains non-finite values")
+        if largest > MAX_COORDINATE:
             raise WakeInputError(
-                f"{name}: max |coordinate| = {np.abs(arr).max()!r} is outside the allowed range "
+                f"{name}: max |coordinate| = {largest!r} is outside the allowed range "
                 f"[0, {MAX_COORDINATE:g}] R"
             )
     if not np.all(np.isfinite(rc)) or np.any(rc < 0):
@@ -120,12 +122,21 @@ def _check_inputs(points, seg_start, seg_end, gamma, core_radius):
     return pts, a, b, g, rc, squeeze
 
 
-def chain_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatistas_n=2.0):
+def chain_starts(seg_start, seg_end):
+    """Where a new chain begins: segment i continues segment i − 1 when its start equals the
+    previous end exactly, in every batch. Shape (N,) bool, True at segment 0."""
+    starts = np.ones(seg_start.shape[1], dtype=bool)
+    starts[1:] = np.any(seg_start[:, 1:] != seg_end[:, :-1], axis=(0, 2))
+    return starts
+
+
+def chain_table(
+    seg_start, seg_end, gamma, core_radius, core="vatistas", vatistas_n=2.0, starts=None
+):
     """Chain the segments and precompute the per-link constants of the Taichi kernel.
 
-    Segment i continues segment i − 1 when its start equals the previous end exactly (in
-    every batch); otherwise a new chain starts, joined to the previous one by a link of zero
-    strength.
+    A segment that does not continue the previous one (:func:`chain_starts`) starts a new
+    chain, joined to the previous one by a link of zero strength.
 
     Parameters
     ----------
@@ -139,6 +150,8 @@ def chain_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatista
         Core model name.
     vatistas_n : float
         Vatistas exponent.
+    starts : ndarray, shape (N,) bool, optional
+        :func:`chain_starts` of these segments, where the caller has it already.
 
     Returns
     -------
@@ -147,23 +160,25 @@ def chain_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatista
         joining links, zero-length segments and the last node), its core term (r_c²L² for
         Rankine, β/(r_c²L²) for Lamb–Oseen, (r_c²L²)^n for Vatistas) and L² = |r0|².
     """
+    starts = chain_starts(seg_start, seg_end) if starts is None else starts
     n_batch, n_seg = seg_start.shape[:2]
-    new_chain = np.ones(n_seg, dtype=bool)
-    new_chain[1:] = np.any(seg_start[:, 1:] != seg_end[:, :-1], axis=(0, 2))
-    end_index = np.arange(n_seg) + np.cumsum(new_chain)
-    n_nodes = n_seg + int(new_chain.sum())
-    nodes = np.empty((n_batch, n_nodes, 3))
-    nodes[:, end_index] = seg_end
-    nodes[:, end_index[new_chain] - 1] = seg_start[:, new_chain]
-    r0 = np.zeros_like(nodes)
-    r0[:, :-1] = nodes[:, 1:] - nodes[:, :-1]
-    length2 = np.einsum("tnk,tnk->tn", r0, r0)
-    link_gamma = np.zeros((n_batch, n_nodes))
-    link_core = np.zeros((n_batch, n_nodes))
-    link_gamma[:, end_index - 1] = np.where(length2[:, end_index - 1] < _ZERO_LENGTH, 0.0, gamma)
-    link_core[:, end_index - 1] = core_radius
-    core_term = _core_term(link_core, length2, core, vatistas_n)
-    return _table(nodes, r0, link_gamma, core_term, length2)
+    end_index = np.arange(n_seg) + np.cumsum(starts)  # node of each segment's end
+    # written in place into the structure of arrays: the table's size is the wake's, and its
+    # temporaries were a third of a call's overhead at N = 3e3 (benchmarks/README.md)
+    table = np.zeros((n_batch, _N_ROWS, n_seg + int(starts.sum())))
+    nodes, r0 = table[:, _NX : _NX + 3], table[:, _R0X : _R0X + 3]
+    nodes[:, :, end_index] = seg_end.transpose(0, 2, 1)
+    nodes[:, :, end_index[starts] - 1] = seg_start[:, starts].transpose(0, 2, 1)
+    np.subtract(nodes[:, :, 1:], nodes[:, :, :-1], out=r0[:, :, :-1])
+    length2 = table[:, _LENGTH2]
+    np.multiply(r0[:, 0], r0[:, 0], out=length2)
+    length2 += r0[:, 1] * r0[:, 1]
+    length2 += r0[:, 2] * r0[:, 2]
+    links = end_index - 1
+    live = length2[:, links] >= _ZERO_LENGTH
+    table[:, _COEF, links] = np.where(live, gamma, 0.0) / (4.0 * np.pi)
+    table[:, _CORE, links] = _core_term(core_radius, length2[:, links], core, vatistas_n)
+    return table
 
 
 def segment_table(seg_start, seg_end, gamma, core_radius, core="vatistas", vatistas_n=2.0):
@@ -454,9 +469,12 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
     """Chain kernel where the segments mostly continue each other, segment kernel otherwise;
     the specialised kernels for the Vatistas n = 2 core."""
     ensure_taichi()
-    chained = a.shape[1] > 1 and np.mean(np.all(a[:, 1:] == b[:, :-1], axis=(0, 2))) >= 0.5
-    build = chain_table if chained else segment_table
-    table = build(a, b, g, rc, core, vatistas_n)
+    starts = chain_starts(a, b)
+    chained = a.shape[1] > 1 and np.mean(starts[1:]) <= 0.5
+    if chained:
+        table = chain_table(a, b, g, rc, core, vatistas_n, starts=starts)
+    else:
+        table = segment_table(a, b, g, rc, core, vatistas_n)
     if not (pts.shape[1] and a.shape[1]):
         return np.zeros_like(pts)
     if core == "vatistas" and vatistas_n == 2.0:

@@ -213,6 +213,15 @@ def test_bad_inputs_name_the_field():
         induced_velocity(p, a, b, 1.0, 0.1, vatistas_n=0.5)
     with pytest.raises(WakeInputError, match=r"seg_end: max \|coordinate\|"):
         induced_velocity(p, a, np.full((1, 3), 2 * MAX_COORDINATE), 1.0, 0.1)
+    for bad in (np.nan, np.inf, -np.inf):  # one reduction per array finds either kind
+        for name, args in (
+            ("points", (np.full((2, 3), bad), a, b, 1.0)),
+            ("seg_start", (p, np.full((1, 3), bad), b, 1.0)),
+            ("seg_end", (p, a, np.full((1, 3), bad), 1.0)),
+            ("gamma", (p, a, b, bad)),
+        ):
+            with pytest.raises(WakeInputError, match=f"{name} contains non-finite"):
+                induced_velocity(*args, 0.1)
 
 
 def test_squire_core_growth():
