@@ -21,6 +21,10 @@ shares ahead of time while Taichi hands them out in blocks: quote a quiet run, o
 Both are checked against the NumPy reference (``backend="numpy"``, timed on 200 points, its cost
 being linear in M) to 1e-12 of the largest velocity.
 
+The column "overhead" is the share of the Taichi call spent outside its kernel launch (checks,
+chain detection, table, the blocks' sum: :func:`wake.biot_savart.prepared_launch` timed alone,
+alternately with the rest).
+
 Run: ``.venv/bin/python benchmarks/bench_biot_savart.py``; with ``--baseline FILE`` (an older
 wake/biot_savart.py, e.g. ``git show REV:wake/biot_savart.py``) that version's kernels are timed
 beside, in the same process; with ``--one-core`` both run one thread and are timed by CPU time,
@@ -40,7 +44,7 @@ os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 import numpy as np
 
-from wake.biot_savart import induced_velocity
+from wake.biot_savart import _check_inputs, induced_velocity, prepared_launch
 
 SIZES = (3_000, 10_000, 30_000)
 N_FILAMENTS = 4
@@ -160,8 +164,8 @@ def _best_times(calls, repeats=5, clock=time.perf_counter, budget=2.0, max_repea
 
 
 def _case(kind, n, rng, numba_runs, taichi_runs, clock):
-    """Rates (M interactions/s) of each Taichi version, Numba and NumPy on one case, with the
-    accuracy checked."""
+    """Rates (M interactions/s) of each Taichi version and Numba, of the current version's kernel
+    launch alone, and of NumPy on one case, with the accuracy checked."""
     run_segments, run_filaments = numba_runs
     if kind == "segments":
         points = rng.uniform(-1.5, 1.5, size=(n, 3))
@@ -181,21 +185,25 @@ def _case(kind, n, rng, numba_runs, taichi_runs, clock):
             return run_filaments(p, nodes, gamma, rc)
 
     args = (start, end, gamma.ravel(), rc.ravel())
+    # the current version's kernel launch alone: the rest of its call is the call's overhead
+    kernel_alone = prepared_launch(*_check_inputs(points, *args)[:5], "vatistas", 2.0)
     calls = [lambda f=f: f(points, *args) for f in taichi_runs] + [lambda: numba_call(points)]
+    calls.append(kernel_alone)
     for f in taichi_runs:
         f(points[:10], *args)  # compile / load from cache
     numba_call(points[:10])
     times, results = _best_times(calls, clock=clock)
+    *times, kernel_time = times
     sub = points[:NUMPY_POINTS]
     (t_np,), (v_np,) = _best_times(
         [lambda: induced_velocity(sub, *args, backend="numpy")], 1, clock, max_repeats=1
     )
     scale = np.abs(v_np).max()
-    for v in results:
+    for v in [*results[:-1], results[-1][0]]:  # the launch alone keeps the batch axis
         error = np.abs(v[:NUMPY_POINTS] - v_np).max() / scale
         assert error <= AGREEMENT, f"a kernel differs from the NumPy reference by {error:.1e}"
     work = len(points) * len(start) / 1e6
-    return [work / t for t in times], len(sub) * len(start) / 1e6 / t_np
+    return [work / t for t in times], work / kernel_time, len(sub) * len(start) / 1e6 / t_np
 
 
 def _load_baseline(path):
@@ -241,16 +249,18 @@ def main(argv=None):
     print(
         f"{'case':>9} {'M = N':>7} "
         + " ".join(f"{c:>8}" for c in [*names, "Numba", "NumPy"])
-        + "".join(f"{c:>13}" for c in [*ratios, "Taichi/NumPy"])
+        + "".join(f"{c:>13}" for c in [*ratios, "Taichi/NumPy", "overhead"])
     )
     rows = []
     for kind in ("segments", "filaments"):
         for n in SIZES:
-            rates, numpy_rate = _case(kind, n, rng, numba_runs, taichi_runs, clock)
+            rates, kernel_rate, numpy_rate = _case(kind, n, rng, numba_runs, taichi_runs, clock)
             rows.append((kind, n, *rates, numpy_rate))
             figures = [f"{r:>8.1f}" for r in rates] + [f"{numpy_rate:>8.2f}"]
             quotients = [f"{r / rates[-1]:>13.2f}" for r in rates[:-1]]
             quotients.append(f"{rates[0] / numpy_rate:>13.0f}")
+            # the share of the Taichi call outside its kernel launch
+            quotients.append(f"{1.0 - rates[0] / kernel_rate:>12.1%}")
             print(f"{kind:>9} {n:>7} " + " ".join(figures) + "".join(quotients), flush=True)
     print(f"load average at end: {os.getloadavg()[0]:.2f}")
     return rows

@@ -468,15 +468,34 @@ def _segment_blocks(n_groups):
 def _taichi(pts, a, b, g, rc, core, vatistas_n):
     """Chain kernel where the segments mostly continue each other, segment kernel otherwise;
     the specialised kernels for the Vatistas n = 2 core."""
+    return prepared_launch(pts, a, b, g, rc, core, vatistas_n)()
+
+
+def prepared_launch(pts, a, b, g, rc, core, vatistas_n):
+    """The Taichi evaluation split at its kernel launch.
+
+    Parameters
+    ----------
+    pts, a, b, g, rc, core, vatistas_n
+        As in :func:`evaluate_batched`, already validated.
+
+    Returns
+    -------
+    callable
+        With no arguments: launches the kernel chosen here on the table built here and returns
+        the velocities, shape (T, M, 3) (its output buffer is reused by the next launch).
+        ``benchmarks/bench_biot_savart.py`` times it alone: the rest of a call (checks, chain
+        detection, table) is the call's overhead.
+    """
     ensure_taichi()
+    if not (pts.shape[1] and a.shape[1]):
+        return lambda: np.zeros_like(pts)
     starts = chain_starts(a, b)
     chained = a.shape[1] > 1 and np.mean(starts[1:]) <= 0.5
     if chained:
         table = chain_table(a, b, g, rc, core, vatistas_n, starts=starts)
     else:
         table = segment_table(a, b, g, rc, core, vatistas_n)
-    if not (pts.shape[1] and a.shape[1]):
-        return np.zeros_like(pts)
     if core == "vatistas" and vatistas_n == 2.0:
         kernel, per_group = (
             (_chain_kernel_vatistas2, 3) if chained else (_segment_kernel_vatistas2, 4)
@@ -484,12 +503,20 @@ def _taichi(pts, a, b, g, rc, core, vatistas_n):
         # from one batch's groups: a batch's result does not depend on the others in the call
         blocks = _segment_blocks(-(-pts.shape[1] // per_group))
         parts = np.empty((pts.shape[0], blocks, *pts.shape[1:]))
-        kernel(pts, table, parts)
-        return parts[:, 0] if blocks == 1 else parts.sum(axis=1)
-    out = np.zeros_like(pts)
-    kernel = _chain_kernel if chained else _segment_kernel
-    kernel(pts, table, out, _MODEL_CODE[core], float(vatistas_n))
-    return out
+
+        def launch():
+            kernel(pts, table, parts)
+            return parts[:, 0] if blocks == 1 else parts.sum(axis=1)
+
+        return launch
+    general = _chain_kernel if chained else _segment_kernel
+    out = np.empty_like(pts)  # the general kernels write every point
+
+    def launch_general():
+        general(pts, table, out, _MODEL_CODE[core], float(vatistas_n))
+        return out
+
+    return launch_general
 
 
 def _numpy(pts, a, b, g, rc, core, vatistas_n, chunk=2_000_000):
