@@ -1,7 +1,7 @@
 """Time of a trimmed free-wake solution of the BO-105, split wake / response / trim, by method.
 
 Usage: ``python benchmarks/bench_free_wake_trim.py [--mu 0.3] [--methods anderson,fixed-point]
-[--schemes default,previous] [--repeat 1] [--numpy]``: each coupling method
+[--schemes default,previous] [--repeat 1] [--numpy] [--dpsi 10]``: each coupling method
 (:attr:`CouplingSettings.method`) and scheme (``default``: the default settings, since issue
 11 the inexact inner solves; ``previous``: with :data:`PREVIOUS_SCHEME`, every wake relaxed to
 its tolerances) in the same process, one after the other (``--repeat`` rounds, alternately),
@@ -27,6 +27,7 @@ import numpy as np
 import aeroelastic.trim.coupled as coupled_trim
 from aeroelastic.aero.free_wake import FreeWake, wake_settings_from_rotor
 from aeroelastic.aero.free_wake_coupling import PREVIOUS_SCHEME, CouplingSettings
+from aeroelastic.errors import WakeCouplingError, WakeRelaxationError
 from aeroelastic.flight import FlightCondition
 from aeroelastic.structure.rotor import load_rotor
 from aeroelastic.trim.solve import solve
@@ -120,6 +121,7 @@ def main():
     parser.add_argument("--schemes", default="default", help="of default, previous")
     parser.add_argument("--repeat", type=int, default=1, help="rounds of all runs")
     parser.add_argument("--numpy", action="store_true", help="also time the NumPy backend")
+    parser.add_argument("--dpsi", type=float, help="wake step, deg (default: the rotor file's)")
     args = parser.parse_args()
     runs = {}  # an unknown method or scheme fails before any solve
     for method in args.methods.split(","):
@@ -129,23 +131,31 @@ def main():
             runs[f"{method}/{scheme}"] = CouplingSettings(method=method, **SCHEMES[scheme])
     coupled_trim.solve_periodic = _timed_response(coupled_trim.solve_periodic)
     rotor = load_rotor("bo105")
-    settings = wake_settings_from_rotor(rotor, progress=False)
+    resolution = {} if args.dpsi is None else {"dpsi_deg": args.dpsi}
+    settings = wake_settings_from_rotor(rotor, progress=False, **resolution)
     times, solutions = {label: [] for label in runs}, {}
     for _ in range(max(args.repeat, 1)):
         for label, coupling in runs.items():
-            total, response, ds = timed_solution(rotor, args.mu, settings, coupling)
+            try:
+                total, response, ds = timed_solution(rotor, args.mu, settings, coupling)
+            except (WakeCouplingError, WakeRelaxationError) as exc:  # reported, not a crash
+                print(f"{label}: {type(exc).__name__}: {exc}")  # iterations, last residuals
+                times[label].append(np.nan)  # keeps the rounds aligned for the ratios
+                continue
             times[label].append(total)
             solutions[label] = ds
             report(label, total, response, ds, settings)
-    first = next(iter(runs))
+    if not solutions:
+        return
+    first = next(iter(solutions))
     ds0 = solutions[first]
-    for label in list(runs)[1:]:
+    for label in list(solutions)[1:]:
         ds = solutions[label]
         hub = np.max(np.abs(ds.hub_vibration.values - ds0.hub_vibration.values))
         controls = np.max(np.abs(ds.controls.values - ds0.controls.values))
         ratios = [t / t0 for t, t0 in zip(times[label], times[first], strict=True)]
         print(
-            f"{label} against {first}: time x{np.median(ratios):.2f} (rounds: "
+            f"{label} against {first}: time x{np.nanmedian(ratios):.2f} (rounds: "
             f"{', '.join(f'{r:.2f}' for r in ratios)}); 4/rev hub loads differ by {hub:.3f} "
             f"points at most, controls by {controls:.4f} deg"
         )
