@@ -103,20 +103,23 @@ def _check_inputs(points, seg_start, seg_end, gamma, core_radius):
             f"gamma {gamma!r:.40} and core_radius {core_radius!r:.40} must be numbers that "
             f"broadcast to the segments' shape {shape}"
         ) from None
+    coordinates = {"points": pts, "seg_start": a, "seg_end": b}
+    # one reduction per array: the largest |coordinate| is NaN or inf where any is
+    largest = {name: np.abs(arr).max() if arr.size else 0.0 for name, arr in coordinates.items()}
+    for name, value in largest.items():
+        if not np.isfinite(value):
+            raise WakeInputError(f"{name} contains non-finite values")
     if not np.all(np.isfinite(g)):
         raise WakeInputError("gamma contains non-finite values")
-    for name, arr in (("points", pts), ("seg_start", a), ("seg_end", b)):
-        largest = np.abs(arr).max() if arr.size else 0.0  # NaN or inf where any is
-        if not np.isfinite(largest):
-            raise WakeInputError(f"{name} contains non-finite values")
-        if largest > MAX_COORDINATE:
+    for name, value in largest.items():
+        if value > MAX_COORDINATE:
             raise WakeInputError(
-                f"{name}: max |coordinate| = {largest!r} is outside the allowed range "
+                f"{name}: max |coordinate| = {float(value)!r} is outside the allowed range "
                 f"[0, {MAX_COORDINATE:g}] R"
             )
     if not np.all(np.isfinite(rc)) or np.any(rc < 0):
         raise WakeInputError(
-            f"core_radius: min = {np.min(rc)!r} is outside the allowed range [0, inf) "
+            f"core_radius: min = {float(np.min(rc))!r} is outside the allowed range [0, inf) "
             "(finite values only)"
         )
     return pts, a, b, g, rc, squeeze
@@ -158,7 +161,8 @@ def chain_table(
     ndarray, shape (T, 9, K)
         For the K nodes: position (3 rows), r0 to the next node (3), Γ/4π of that link (zero for
         joining links, zero-length segments and the last node), its core term (r_c²L² for
-        Rankine, β/(r_c²L²) for Lamb–Oseen, (r_c²L²)^n for Vatistas) and L² = |r0|².
+        Rankine, β/(r_c²L²) for Lamb–Oseen, (r_c²L²)^n for Vatistas; zero, like Γ/4π, for
+        joining links and the last node) and L² = |r0|².
     """
     starts = chain_starts(seg_start, seg_end) if starts is None else starts
     n_batch, n_seg = seg_start.shape[:2]

@@ -222,6 +222,11 @@ def test_bad_inputs_name_the_field():
         ):
             with pytest.raises(WakeInputError, match=f"{name} contains non-finite"):
                 induced_velocity(*args, 0.1)
+        with pytest.raises(WakeInputError, match=r"core_radius: min .*finite values only"):
+            induced_velocity(p, a, b, 1.0, bad)
+    # a non-finite value is named before another field's out-of-range one
+    with pytest.raises(WakeInputError, match="seg_end contains non-finite"):
+        induced_velocity(np.full((2, 3), 2 * MAX_COORDINATE), a, np.full((1, 3), np.nan), 1.0, 0.1)
 
 
 def test_squire_core_growth():
