@@ -64,10 +64,10 @@ class CouplingSettings:
         solves of the control's transfer matrix use, where G is smooth; with the wake relaxed
         at every evaluation it takes as many outer iterations as the fixed point at μ = 0.3
         and stalls on a noise floor at μ = 0.25 (docs/validation.md), which the fixed point's
-        ω-halving averages out. Neither can do much better: with Γ solved exactly for every
-        geometry the outer iteration still needs 0.56–1.33 times the fixed point's PIPC
-        iterations (the geometry's own convergence sets the count;
-        ``benchmarks/nested_coupling.py``).
+        ω-halving averages out. With Γ solved (to 2e-3) for every geometry, one PIPC step per
+        outer iteration took 5–9 PIPC iterations against the fixed point's 8–12 at μ = 0.30–0.40
+        and did not converge at 0.25 (``benchmarks/nested_coupling.py``): most outer iterations
+        are the geometry's own, which a solver on Γ alone cannot save.
     max_iterations : int
         Outer iterations (wake relaxations with re-trims) of a stage before
         :class:`WakeCouplingError` (fine stage) or the hand-over (coarse stage). Allowed
