@@ -6,14 +6,19 @@ arguments, returning the exit status). Adding ``solve``, ``optimize`` or ``repro
 one such function. Invalid input (an :class:`InputError`, e.g. a bad rotor file) is printed as
 one line on stderr and exits with status 2, without a traceback; a solver that does not converge
 (a :class:`ConvergenceError`: trim, response, wake relaxation, wake coupling, control) is one
-line with its iterations and last residuals, exit status 3.
+line with its iterations and last residuals, exit status 3. Every output path is checked
+before any computing by creating a file where the result will go; a write that still fails
+after the computing (a disk filled meanwhile) is one line naming the path and the reason, exit
+status 4.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
+import tempfile
 from pathlib import Path
 
 from aeroelastic.errors import ConvergenceError, InputError
@@ -26,6 +31,13 @@ EXIT_BAD_INPUT = 2
 
 #: Exit status of a solver that did not converge (no result written).
 EXIT_NOT_CONVERGED = 3
+
+#: Exit status of a result computed but not written (its path passed the checks, then failed).
+EXIT_WRITE_FAILED = 4
+
+
+class OutputWriteError(Exception):
+    """An output file could not be written after the computing."""
 
 
 class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
@@ -48,7 +60,11 @@ def command(name, help):
 
 
 def _positive_int(text):
-    value = int(text)
+    """An argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
     if value < 1:
         raise argparse.ArgumentTypeError(f"{text!r}: expected an integer >= 1")
     return value
@@ -75,13 +91,34 @@ def _integer_up_to(top, shown):
 MAX_ELEMENTS = 60
 
 
+#: The range of ``--elements``, as its help and its errors state it: the least count is the
+#: rotor's (one element per segment between the nodes its flexure end and device require).
+ELEMENTS_RANGE = f"an integer from the rotor's least (2 for bo105) to {MAX_ELEMENTS}"
+
+
 def _element_count(text):
-    value = _positive_int(text)
-    if value > MAX_ELEMENTS:
+    """An argparse type: an element count in [1, MAX_ELEMENTS]; the rotor's least count is
+    checked by :func:`_check_elements` once the rotor is loaded."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if not 1 <= value <= MAX_ELEMENTS:
         raise argparse.ArgumentTypeError(
-            f"{text!r}: at most {MAX_ELEMENTS} elements (19 already converge Table 1 to 1.2 %)"
+            f"{text!r}: expected {ELEMENTS_RANGE} (19 already converge Table 1 to 1.2 %)"
         )
     return value
+
+
+def _check_elements(parser, rotor, n_elements):
+    """Before any computing: ``rotor``'s mesh can have ``n_elements`` (a node at each required
+    station needs at least one element per segment between them)."""
+    from aeroelastic.structure.mesh import blade_mesh
+
+    try:
+        blade_mesh(rotor, n_elements)
+    except ValueError as exc:
+        parser.error(f"--elements {n_elements}: {exc}; at most {MAX_ELEMENTS}")
 
 
 #: ``--damping`` forms (one-line error otherwise).
@@ -186,9 +223,13 @@ def _model_options(args):
 def _distinct_names(option, text):
     """Comma-separated names, each once: ``--devices flap,flap`` is a mistake, not a choice."""
     names = [n.strip() for n in text.split(",")]
+    if names == [""]:
+        raise InputError(f"{option} {text!r}: an empty list; give comma-separated names")
+    if "" in names:
+        raise InputError(f"{option} {text!r}: an empty name (two commas, or one at an end)")
     repeated = sorted({n for n in names if names.count(n) > 1})
-    if repeated or "" in names:
-        raise InputError(f"{option} {text}: each name once, none empty (repeated: {repeated})")
+    if repeated:
+        raise InputError(f"{option} {text}: each name once (repeated: {repeated})")
     return names
 
 
@@ -197,32 +238,95 @@ def _add_output_arguments(parser, what):
     parser.add_argument("--overwrite", action="store_true", help="replace an existing --out file")
 
 
-def _check_output_file(parser, option, path, overwrite):
-    """Before any computing: ``path`` can be written as a file (its directory exists and is
-    writable, it is not a directory) and, unless ``overwrite``, is not an existing file."""
+def _probe_directory(directory):
+    """Create and remove a temporary file in ``directory``, as the atomic writes do
+    (:func:`aeroelastic.results.netcdf_io.atomic_path`): a directory that passes takes the
+    result. ``os.access`` would not tell: root passes it for /proc or a read-only mount.
+
+    Raises
+    ------
+    OSError
+        If the file cannot be created there.
+    """
+    fd, name = tempfile.mkstemp(prefix=".rotorvib-probe-", dir=directory)
+    os.close(fd)
+    os.unlink(name)
+
+
+def _figure_formats():
+    """The file extensions Matplotlib can save a figure as (png, pdf, svg, ...)."""
+    from matplotlib.figure import Figure
+
+    return Figure().canvas.get_supported_filetypes()
+
+
+def _check_output_file(parser, option, path, overwrite, figure=False):
+    """Before any computing: ``path`` can be written as a file (its directory exists and takes
+    a new file, it is not a directory; a ``figure`` has an extension Matplotlib saves) and,
+    unless ``overwrite``, is not an existing file."""
     if not path:
         return
     target = Path(path)
     if target.is_dir():
         parser.error(f"{option} {path}: a directory; give a file name")
-    if not target.resolve().parent.is_dir():
+    directory = target.resolve().parent
+    if not directory.is_dir():
         parser.error(f"{option} {path}: the directory does not exist")
-    if not os.access(target.resolve().parent, os.W_OK):
-        parser.error(f"{option} {path}: the directory is not writable")
+    if figure:
+        formats = _figure_formats()
+        if target.suffix.lower().lstrip(".") not in formats:
+            parser.error(
+                f"{option} {path}: the extension {target.suffix or '(none)'} is not a figure "
+                f"format; allowed {', '.join(sorted(formats))}"
+            )
+    try:
+        _probe_directory(directory)
+    except OSError as exc:
+        parser.error(f"{option} {path}: cannot write in {directory} ({exc.strerror or exc})")
     if target.exists() and not overwrite:
         parser.error(f"{option} {path}: the file exists; give --overwrite to replace it")
 
 
+def _check_outputs(parser, overwrite, files, figures=()):
+    """Before any computing: each output file of a command (``files``: (option, path) pairs,
+    path None where not given; the options in ``figures`` are figures) is writable, and no two
+    are the same file (the second would overwrite the first)."""
+    seen = {}
+    for option, path in files:
+        if not path:
+            continue
+        _check_output_file(parser, option, path, overwrite, figure=option in figures)
+        resolved = Path(path).resolve()
+        if resolved in seen:
+            parser.error(f"{seen[resolved]} and {option} are the same file {path}: give two paths")
+        seen[resolved] = option
+
+
 def _check_output_dir(parser, option, path):
-    """Before any computing: ``path`` is, or can be made, a writable directory."""
+    """Before any computing: ``path`` is, or is made, a directory that takes a new file."""
     target = Path(path).resolve()
     if target.exists() and not target.is_dir():
         parser.error(f"{option} {path}: a file; give a directory")
     existing = next(p for p in (target, *target.parents) if p.exists())
     if not existing.is_dir():
         parser.error(f"{option} {path}: {existing} is a file, not a directory")
-    if not os.access(existing, os.W_OK):
-        parser.error(f"{option} {path}: {existing} is not writable")
+    try:
+        target.mkdir(parents=True, exist_ok=True)
+        _probe_directory(target)
+    except OSError as exc:
+        parser.error(f"{option} {path}: cannot write in {target} ({exc.strerror or exc})")
+
+
+def _write(option, path, write, *args):
+    """``write(*args, path)``, then "wrote PATH"; an OSError (after the computing: the path
+    passed the checks) becomes an OutputWriteError naming the option, the path and the reason."""
+    try:
+        write(*args, path)
+    except OSError as exc:
+        raise OutputWriteError(
+            f"{option} {path}: not written ({exc.strerror or exc}); the result is lost"
+        ) from None
+    print(f"wrote {path}")
 
 
 def _add_rotor_argument(parser):
@@ -231,12 +335,19 @@ def _add_rotor_argument(parser):
     )
 
 
+def _add_elements_argument(parser):
+    parser.add_argument(
+        "--elements",
+        type=_element_count,
+        default=5,
+        help=f"blade finite elements: {ELEMENTS_RANGE}",
+    )
+
+
 @command("modes", help="rotating natural frequencies and mode shapes of the blade")
 def modes_command(parser):
     _add_rotor_argument(parser)
-    parser.add_argument(
-        "--elements", type=_element_count, default=5, help="number of elements (at most 60)"
-    )
+    _add_elements_argument(parser)
     _add_output_arguments(parser, "modes dataset")
 
     def run(args):
@@ -244,16 +355,13 @@ def modes_command(parser):
         from aeroelastic.structure.modes import natural_modes
         from aeroelastic.structure.rotor import load_rotor
 
-        _check_output_file(parser, "--out", args.out, args.overwrite)
+        _check_outputs(parser, args.overwrite, [("--out", args.out)])
         rotor = load_rotor(args.rotor)
-        try:
-            ds = natural_modes(rotor, n_elements=args.elements)
-        except ValueError as exc:  # a mesh too coarse for the required nodes
-            parser.error(f"--elements {args.elements}: {exc}")
+        _check_elements(parser, rotor, args.elements)
+        ds = natural_modes(rotor, n_elements=args.elements)
         print(_modes_table(ds, rotor))
         if args.out:
-            write_dataset(ds, args.out)
-            print(f"wrote {args.out}")
+            _write("--out", args.out, write_dataset, ds)
         return 0
 
     return run
@@ -327,27 +435,28 @@ def solve_command(parser):
         help="modes per kind, e.g. flap=4,lag=4,torsion=2 (a kind not listed keeps the paper's "
         "count; default 4 flap, 4 lag, 2 torsion)",
     )
-    parser.add_argument(
-        "--elements", type=_element_count, default=5, help="blade finite elements (at most 60)"
-    )
+    _add_elements_argument(parser)
     _add_model_arguments(parser)
     _add_output_arguments(parser, "solution dataset")
 
     def run(args):
         from aeroelastic.flight import FlightCondition, SolverSettings
         from aeroelastic.results.netcdf_io import write_dataset
+        from aeroelastic.structure.rotor import load_rotor
         from aeroelastic.trim.solve import solve
 
-        _check_output_file(parser, "--out", args.out, args.overwrite)
+        _check_outputs(parser, args.overwrite, [("--out", args.out)])
         try:
             flight = FlightCondition(mu=args.mu)
             overrides = {} if args.modes is None else {"modes": tuple(args.modes.items())}
             settings = SolverSettings(n_elements=args.elements, **overrides)
         except ValueError as exc:
             parser.error(str(exc))
+        rotor = load_rotor(args.rotor)
+        _check_elements(parser, rotor, args.elements)
         schedule = _read_stiffness(args.stiffness) if args.stiffness else None
         ds = solve(
-            args.rotor,
+            rotor,
             flight,
             inflow=args.inflow,
             stiffness=schedule,
@@ -355,10 +464,9 @@ def solve_command(parser):
             progress=True,
             options=_model_options(args),
         )
-        print(_solution_report(ds))
+        print(_solution_report(ds, args.stiffness))
         if args.out:
-            write_dataset(ds, args.out)
-            print(f"wrote {args.out}")
+            _write("--out", args.out, write_dataset, ds)
         return 0
 
     return run
@@ -373,13 +481,33 @@ def _read_stiffness(path):
     if not (Path(path).is_file() and is_netcdf4(path)):
         return read_schedule(path)  # a schedule file, or the one-line error of a bad path
     try:
-        return optimal_schedule(read_dataset(path))
+        ds = read_dataset(path)
+    except (ValueError, OSError) as exc:  # a truncated or damaged file: h5py's reason
+        raise InputError(f"--stiffness {exc}") from None
+    try:
+        return optimal_schedule(ds)
     except InputError as exc:
         raise InputError(f"--stiffness {path}: {exc}") from None
 
 
-def _solution_report(ds):
-    """Text report of a solution: controls, and the N_b/rev hub loads beside the paper's."""
+def _schedule_line(ds, source):
+    """The line naming the stiffness schedule a solution applied: its file and its harmonics."""
+    import numpy as np
+
+    amplitude, phase = ds.device_amplitude, ds.device_phase
+    parts = [
+        f"{d} {int(n)}/rev {float(amplitude.sel(device=d, device_harmonic=n)):.4g} % at "
+        f"{float(phase.sel(device=d, device_harmonic=n)):.4g} deg"
+        for d in ds.device.values
+        for n in ds.device_harmonic.values
+        if np.nan_to_num(float(amplitude.sel(device=d, device_harmonic=n))) > 0.0
+    ]
+    return f"stiffness schedule: {source} ({'; '.join(parts) or 'no variation: the baseline'})"
+
+
+def _solution_report(ds, stiffness=None):
+    """Text report of a solution: the schedule applied (``stiffness``: its file, None for the
+    baseline), controls, and the N_b/rev hub loads beside the paper's."""
     from aeroelastic.app.paper import paper_hub_vibration
 
     newton = ds.sizes["trim_iteration"] - 1
@@ -393,6 +521,7 @@ def _solution_report(ds):
         f"{ds.attrs['rotor']}: mu = {ds.attrs['mu']}, {ds.attrs['inflow_model']} inflow, modes "
         f"{ds.attrs['settings_modes']}; {trimmed} "
         f"(residual {float(ds.trim_residual[-1]):.1e} of the weight)",
+        *([_schedule_line(ds, stiffness)] if stiffness else []),
         *_options_line(ds),
         "",
         f"{'control':<10}{'deg':>9}",
@@ -499,11 +628,16 @@ DEFAULT_BOUNDS = (0.1, 10.0)
 
 
 def _bounds_pair(text):
-    """Parse "LO,HI" into two floats."""
+    """Parse "LO,HI" into two finite floats (their order and range are the optimisation's
+    check: 0 <= LO < 1 < HI)."""
     try:
         lo, hi = (float(item) for item in text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r}: expected LO,HI, e.g. 0.35,1.6") from None
+    if not (math.isfinite(lo) and math.isfinite(hi)):
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: LO and HI must be finite numbers, 0 <= LO < 1 < HI"
+        )
     return lo, hi
 
 
@@ -550,8 +684,10 @@ def optimize_command(parser):
         "--bounds",
         type=_bounds_pair,
         default=None,
+        metavar="LO,HI",
         help="keep K(psi)/Kbar within LO,HI at every azimuth, stiffness only (fractions of "
-        "Kbar; a device stiffness cannot be negative) (default: "
+        "Kbar, finite, 0 <= LO < 1 < HI: a device stiffness cannot be negative; a value "
+        "starting with '-' needs the form --bounds=LO,HI) (default: "
         f"{DEFAULT_BOUNDS[0]},{DEFAULT_BOUNDS[1]})",
     )
     parser.add_argument(
@@ -579,8 +715,8 @@ def optimize_command(parser):
         from aeroelastic.results.netcdf_io import write_dataset, write_text
         from aeroelastic.structure.schedule_file import schedule_to_toml
 
-        for option, path in (("--out", args.out), ("--schedule-out", args.schedule_out)):
-            _check_output_file(parser, option, path, args.overwrite)
+        outputs = [("--out", args.out), ("--schedule-out", args.schedule_out)]
+        _check_outputs(parser, args.overwrite, outputs)
         try:
             flight = FlightCondition(mu=args.mu)
         except ValueError as exc:
@@ -622,11 +758,15 @@ def optimize_command(parser):
                 executor.shutdown()
         print(_pitch_report(ds) if pitch else _optimize_report(ds))
         if args.out:
-            write_dataset(ds, args.out)
-            print(f"wrote {args.out}")
+            _write("--out", args.out, write_dataset, ds)
         if args.schedule_out:
-            write_text(schedule_to_toml(optimal_schedule(ds)), args.schedule_out)
-            print(f"wrote {args.schedule_out} (rotorvib solve --stiffness {args.schedule_out})")
+            _write(
+                "--schedule-out",
+                args.schedule_out,
+                write_text,
+                schedule_to_toml(optimal_schedule(ds)),
+            )
+            print(f"(rotorvib solve --stiffness {args.schedule_out} applies it)")
         return 0
 
     return run
@@ -821,7 +961,10 @@ def _mu_change(text):
 
 def _fraction(text):
     """A relaxation α in (0, 1]."""
-    value = float(text)
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
     if not 0.0 < value <= 1.0:
         raise argparse.ArgumentTypeError(f"{text!r}: expected a number in (0, 1]")
     return value
@@ -831,7 +974,10 @@ def _percentage_up_to(top, of=""):
     """An argparse type: a percentage (``of`` what, for the message) in [0, top]."""
 
     def percentage(text):
-        value = float(text)
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
         if not 0.0 <= value <= top:
             raise argparse.ArgumentTypeError(f"{text!r}: expected a percentage{of} in [0, {top:g}]")
         return value
@@ -923,17 +1069,21 @@ def control_loop_command(parser):
         "--quick", action="store_true", help="the studies' reduced temporal resolution"
     )
     _add_output_arguments(parser, "closed-loop dataset")
-    parser.add_argument("--figure", help="write the J_z-against-step figure to this file")
+    parser.add_argument(
+        "--figure",
+        help="write the J_z-against-step figure to this file (its extension the format: png, "
+        "pdf, svg, ...)",
+    )
 
     def run(args):
         from aeroelastic.app.plots import plot_closed_loop
         from aeroelastic.app.studies.cases import QUICK_SETTINGS
         from aeroelastic.app.studies.closed_loop import closed_loop_run
         from aeroelastic.flight import FlightCondition
-        from aeroelastic.results.netcdf_io import write_dataset
+        from aeroelastic.results.netcdf_io import save_figure, write_dataset
 
-        for option, path in (("--out", args.out), ("--figure", args.figure)):
-            _check_output_file(parser, option, path, args.overwrite)
+        outputs = [("--out", args.out), ("--figure", args.figure)]
+        _check_outputs(parser, args.overwrite, outputs, figures={"--figure"})
         for flag, mu in (("--mu", args.mu), *(("--mu-change", m) for _, m in args.mu_change)):
             try:
                 FlightCondition(mu=mu)
@@ -967,11 +1117,9 @@ def control_loop_command(parser):
         )
         print(_control_loop_report(ds))
         if args.out:
-            write_dataset(ds, args.out)
-            print(f"wrote {args.out}")
+            _write("--out", args.out, write_dataset, ds)
         if args.figure:
-            plot_closed_loop(ds).savefig(args.figure)
-            print(f"wrote {args.figure}")
+            _write("--figure", args.figure, save_figure, plot_closed_loop(ds))
         return 0
 
     return run
@@ -1027,11 +1175,11 @@ def reproduce_command(parser):
         from aeroelastic.app.paper import inflow_note
         from aeroelastic.app.reproduce import reproduce
 
-        _check_output_dir(parser, "--out", args.out)
         names = None if args.studies is None else _distinct_names("--studies", args.studies)
         unknown = sorted(set(names or ()) - set(STUDIES))
         if unknown:
             parser.error(f"--studies {args.studies}: unknown {unknown}; allowed {list(STUDIES)}")
+        _check_output_dir(parser, "--out", args.out)  # last: it creates the directory
         print(f"rotorvib reproduce: {inflow_note(args.inflow)}")
         outcomes = reproduce(
             args.out, quick=args.quick, inflow=args.inflow, workers=args.workers, names=names
@@ -1081,6 +1229,9 @@ def main(argv=None):
             f"rotorvib {args.command}: not converged: {type(exc).__name__}: {exc}", file=sys.stderr
         )
         return EXIT_NOT_CONVERGED
+    except OutputWriteError as exc:
+        print(f"rotorvib {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_WRITE_FAILED
 
 
 if __name__ == "__main__":

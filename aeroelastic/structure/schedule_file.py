@@ -14,6 +14,7 @@ of ΔKⁿ sin(nψ + φₙ), or the cos/sin parts in % of K̄::
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -92,8 +93,34 @@ def schedule_from_dict(data, source="<dict>"):
     return schedule
 
 
+#: The first bytes of a netCDF-3 classic (CDF-1) and 64-bit-offset (CDF-2) file.
+NETCDF3_SIGNATURES = (b"CDF\x01", b"CDF\x02")
+
+
 def read_schedule(path):
-    """Read a schedule file (format in this module's docstring)."""
+    """Read a schedule file (format in this module's docstring).
+
+    Raises
+    ------
+    ScheduleFileError
+        Besides what :func:`~aeroelastic.structure.toml_file.read_toml` refuses: an empty
+        file (it would read as no variation, the baseline, without a word), and a netCDF-3
+        file (not TOML, nor the netCDF-4 of an optimum).
+    """
+    path = Path(path)
+    if path.is_file():
+        with open(path, "rb") as f:
+            head = f.read(len(NETCDF3_SIGNATURES[0]))
+        if not head:
+            raise ScheduleFileError(
+                f"{path}: an empty file (0 bytes); a schedule file has a [device] table of "
+                "harmonics, e.g. [flap] 2 = { amplitude_pct = 18.4, phase_deg = 44.4 }"
+            )
+        if head in NETCDF3_SIGNATURES:
+            raise ScheduleFileError(
+                f"{path}: a netCDF-3 classic file, which is not supported; give a schedule "
+                "TOML file or a netCDF-4 (HDF5) file of rotorvib optimize --out"
+            )
     return schedule_from_dict(read_toml(path, ScheduleFileError, "schedule file"), source=str(path))
 
 
