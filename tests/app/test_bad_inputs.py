@@ -76,7 +76,7 @@ def test_output_paths_are_checked_before_any_computing(tmp_path, capsys):
         (["reproduce", "--out", str(existing / "sub")], "is a file, not a directory"),
     ]
     if os.geteuid() != 0:  # root writes anywhere: read-only directories only bind others
-        cases += [(["modes", "--out", str(locked / "m.nc")], "not writable")]
+        cases += [(["modes", "--out", str(locked / "m.nc")], "cannot write in")]
     for argv, message in cases:
         with pytest.raises(SystemExit) as info:
             main(argv)

@@ -59,7 +59,7 @@ def test_bad_rotor_file_exits_2_without_traceback(tmp_path):
     ("argv", "message"),
     [
         (["modes", "--rotor", "nonexistent"], "no such file"),
-        (["modes", "--elements", "0"], "expected an integer >= 1"),
+        (["modes", "--elements", "0"], "expected an integer from the rotor's least"),
         (["modes", "--elements", "1"], "need at least 2 elements"),
         (["modes", "--out", "/nonexistent-dir/m.nc"], "the directory does not exist"),
     ],

@@ -39,8 +39,11 @@ def test_solve_with_a_schedule_file_changes_the_hub_loads(tmp_path, capsys):
     schedule.write_text("[flap]\n2 = { amplitude_pct = 18.4, phase_deg = 44.4 }\n")
     base, varied = tmp_path / "base.nc", tmp_path / "varied.nc"
     assert main(["solve", "--mu", "0.3", "--out", str(base)]) == 0
+    assert "stiffness schedule" not in capsys.readouterr().out  # the baseline: none applied
     assert main(["solve", "--mu", "0.3", "--stiffness", str(schedule), "--out", str(varied)]) == 0
-    capsys.readouterr()
+    # the header names the schedule applied, as the solution's dataset records it
+    header = capsys.readouterr().out.splitlines()[:3]
+    assert f"stiffness schedule: {schedule} (flap 2/rev 18.4 % at 44.4 deg)" in header
     a, b = read_dataset(base), read_dataset(varied)
     assert float(b.device_amplitude.sel(device="flap", device_harmonic=2)) == pytest.approx(18.4)
     assert np.abs(a.hub_vibration.values - b.hub_vibration.values).max() > 1e-3
