@@ -482,8 +482,11 @@ def _read_stiffness(path):
         return read_schedule(path)  # a schedule file, or the one-line error of a bad path
     try:
         ds = read_dataset(path)
-    except (ValueError, OSError) as exc:  # a truncated or damaged file: h5py's reason
-        raise InputError(f"--stiffness {exc}") from None
+    except (ValueError, OSError, KeyError, RuntimeError) as exc:
+        # a truncated or damaged file: h5py reports a bad superblock, object header or
+        # checksum as any of these, with its reason
+        reason = str(exc).removeprefix(f"{path}: ")  # read_dataset's messages name the path
+        raise InputError(f"--stiffness {path}: {reason}") from None
     try:
         return optimal_schedule(ds)
     except InputError as exc:

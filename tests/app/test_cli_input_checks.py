@@ -7,6 +7,7 @@ import re
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -191,6 +192,24 @@ def test_a_truncated_netcdf_stiffness_is_one_line(tmp_path, capsys, no_computing
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"rotorvib solve: error: --stiffness {cut}: not a readable netCDF-4")
     assert "truncated" in err and "\n" not in err
+    assert not no_computing
+
+
+def test_a_damaged_netcdf_stiffness_is_one_line(tmp_path, capsys, no_computing):
+    # 64 random bytes at 24 places of the first 4 kB, where HDF5 keeps its metadata: h5py
+    # reports a bad superblock, object header or checksum as ValueError, KeyError or
+    # RuntimeError (1, 9 and 1 of the 24 here; the last two were tracebacks); bytes elsewhere
+    # read as a dataset that is no optimum; either way exit status 2 and a line naming the file
+    whole = _netcdf4(tmp_path / "whole.nc").read_bytes()
+    rng = np.random.default_rng(0)
+    damaged = tmp_path / "damaged.nc"
+    for start in np.linspace(8, 4096, 24).astype(int):
+        data = bytearray(whole)
+        data[start : start + 64] = rng.integers(0, 256, 64, dtype=np.uint8).tobytes()
+        damaged.write_bytes(bytes(data))
+        assert main(["solve", "--mu", "0.3", "--stiffness", str(damaged)]) == EXIT_BAD_INPUT
+        err = capsys.readouterr().err.strip().splitlines()
+        assert err[-1].startswith(f"rotorvib solve: error: --stiffness {damaged}: "), start
     assert not no_computing
 
 
