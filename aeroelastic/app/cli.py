@@ -610,9 +610,11 @@ def _root_load_report(ds):
                 f"{name:<10}{label:<7}" + "".join(f"{v:9.2f}" for v in values) + f"  {ratio}"
             )
     if paper is not None:
-        lines.append(
-            "Table 2b: |printed value| (its units note: paper_tables.toml); compare the ratios"
-        )
+        lines += [
+            "T.2b: |printed value|, in a unit the paper leaves ambiguous (docs/model.md sec. 5,",
+            "aeroelastic/data/reference/paper_tables.toml): the two rows' amplitudes are not on",
+            "one scale; compare their n/rev over 1/rev ratios",
+        ]
     return lines
 
 
