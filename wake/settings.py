@@ -4,8 +4,9 @@ Every value is nondimensional: lengths in R, time in 1/Ω (so azimuth and wake a
 times, in rad), velocity in ΩR, circulation in ΩR², kinematic viscosity in ΩR².
 """
 
+import math
 import numbers
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 from wake.core import check_core
 from wake.errors import WakeInputError, check_range
@@ -14,6 +15,18 @@ FAR_WAKE_MODELS = ("none", "extend")
 START_MODELS = ("auto", "rigid", "landgrebe")
 SCHEMES = ("auto", "relaxation", "time_marching")
 ROOT_WAKE_MODELS = ("auto", "concentrated", "distributed")
+#: Allowed azimuth steps Δψ, degrees (``dpsi_deg``).
+DPSI_RANGE_DEG = (0.5, 30.0)
+
+
+def blade_steps(n_psi, n_blades):
+    """The azimuth step counts nearest ``n_psi`` that are multiples of ``n_blades`` and give
+    an allowed Δψ (:data:`DPSI_RANGE_DEG`): ``(fewer, more)`` steps, either None if there is
+    none on that side; ``n_psi`` itself when it is a multiple."""
+    low = n_psi // n_blades * n_blades
+    high = low if low == n_psi else low + n_blades
+    fewest, most = (round(360.0 / d) for d in DPSI_RANGE_DEG[::-1])
+    return (low if low >= fewest else None), (high if high <= most else None)
 
 
 @dataclass(frozen=True)
@@ -239,7 +252,7 @@ class WakeSettings:
     progress: bool | None = None
 
     def __post_init__(self):
-        check_range("dpsi_deg", self.dpsi_deg, 0.5, 30.0)
+        check_range("dpsi_deg", self.dpsi_deg, *DPSI_RANGE_DEG)
         n_psi = 360.0 / self.dpsi_deg
         if abs(n_psi - round(n_psi)) > 1e-9:
             raise WakeInputError(f"dpsi_deg = {self.dpsi_deg!r} must divide 360 degrees")
@@ -299,6 +312,26 @@ class WakeSettings:
     def n_psi(self):
         """Azimuth steps per revolution."""
         return round(360.0 / self.dpsi_deg)
+
+    def at_blade_step(self, dpsi_deg, n_blades):
+        """These settings at the largest Δψ ≤ ``dpsi_deg`` (degrees) whose 360/Δψ steps are a
+        whole multiple of ``n_blades`` (10° for 2, 3, 4, 6, 9 or 12 blades from 10°; 9° for 5,
+        8 or 10; 360°/42 = 8.57° for 7), re-validated."""
+        tiny = 1e-9  # 360/Δψ a whole number in floating point (as __post_init__ tests it)
+        n_psi = math.ceil(360.0 / dpsi_deg / n_blades - tiny) * n_blades
+        return replace(self, dpsi_deg=360.0 / n_psi)
+
+    def require_blades(self, n_blades):
+        """Raise :class:`WakeInputError` unless the ``n_psi`` steps are a multiple of
+        ``n_blades`` (every blade on the azimuth grid), naming the nearest allowed steps."""
+        if self.n_psi % n_blades:
+            nearest = [f"{360.0 / n:.12g}" for n in blade_steps(self.n_psi, n_blades) if n]
+            lo, hi = (f"{d:g}" for d in DPSI_RANGE_DEG)
+            raise WakeInputError(
+                f"dpsi_deg = {self.dpsi_deg:g}: 360/dpsi_deg = {self.n_psi} azimuth steps, not a "
+                f"multiple of the {n_blades} blades; allowed: 360/({n_blades} k) for a whole k, "
+                f"in [{lo}, {hi}] (nearest: {' and '.join(nearest)})"
+            )
 
     def as_attrs(self):
         """The settings as netCDF-safe attributes (strings and numbers)."""

@@ -27,6 +27,7 @@ vortex and the trailers' release are not raised to the coned blade ((1 − e) si
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field, replace
 from typing import ClassVar
 
@@ -38,6 +39,7 @@ from aeroelastic.aero.inflow import CirculationFeedback, DreesInflow, InflowMode
 from aeroelastic.aero.momentum import glauert_induced_inflow
 from aeroelastic.errors import RotorConfigError, WakeRelaxationError
 from aeroelastic.loads.harmonics import harmonics, synthesize, uniform_azimuths
+from aeroelastic.structure.rotor import check_known_keys, short_repr
 from wake.errors import WakeConvergenceError, WakeInputError
 from wake.settings import WakeSettings
 
@@ -54,13 +56,32 @@ def wake_settings_from_rotor(rotor, **overrides):
     Raises
     ------
     RotorConfigError
-        If a ``[wake]`` key is unknown or out of its range (the message names it).
+        If a ``[wake]`` key is unknown or out of its range, a switch is not a TOML boolean, or
+        the azimuth step puts the rotor's blades off its grid (360/``dpsi_deg`` not a multiple
+        of ``n_blades``, the default step included); the message names the key and its value.
     """
     values = {**dict(rotor.extra_sections.get("wake", {})), **overrides}
+    fields = {f.name: f for f in dataclasses.fields(WakeSettings)}
+    check_known_keys("wake", values, fields)
+    for name, value in values.items():  # in the file's spelling (true/false), not Python's
+        kind = fields[name].type
+        if kind in (bool, bool | None) and not isinstance(value, bool):
+            if value is None and kind is not bool:
+                continue
+            omit = "" if kind is bool else ", or omit the key (a progress bar on a terminal only)"
+            raise RotorConfigError(
+                f"[wake] {name} = {short_repr(value)}: expected true or false{omit}"
+            )
     try:
-        return WakeSettings(**values)
-    except (TypeError, WakeInputError) as exc:  # an unknown key, a value out of range
-        raise RotorConfigError(f"[wake]: {exc}") from None
+        settings = WakeSettings(**values)
+    except (TypeError, WakeInputError) as exc:  # a value out of range
+        raise RotorConfigError(f"[wake] {exc}") from None
+    try:
+        settings.require_blades(rotor.main_rotor.n_blades)
+    except WakeInputError as exc:
+        unset = "" if "dpsi_deg" in values else " (dpsi_deg not set: the WakeSettings default)"
+        raise RotorConfigError(f"[wake]{unset} {exc}") from None
+    return settings
 
 
 @dataclass(frozen=True)
@@ -82,7 +103,8 @@ class FreeWake(InflowModel):
     coupling: CouplingSettings = field(default_factory=CouplingSettings)
 
     def for_rotor(self, rotor):
-        if self.settings is not None:
+        if self.settings is not None:  # given in Python: the blades must fit its grid too
+            self.settings.require_blades(rotor.main_rotor.n_blades)
             return self
         return replace(self, settings=wake_settings_from_rotor(rotor))
 

@@ -39,7 +39,7 @@ tolerances), for comparisons.
 from __future__ import annotations
 
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -137,9 +137,13 @@ class CouplingSettings:
         at this step, then goes on at the wake's own step from that state. Only the start
         changes: the answer is the fixed point of the fine wake, so a coarse stage that does
         not converge in ``max_iterations`` hands its last state to the fine stage (recorded
-        as ``coarse_converged`` False) instead of failing. 0 turns it off. Allowed 0 or (0,
-        30] dividing 360 into a multiple of the blade count. Default 10 (fixed point at μ =
-        0.25, 5° wake: 21 outer iterations at 5° without it).
+        as ``coarse_converged`` False) instead of failing. The coarse wake needs every blade
+        on its grid (360/Δψ a multiple of the blade count), which the default 10° gives 2, 3,
+        4, 6, 9 and 12 blades but not 5, 7, 8, 10 or 11 (36 steps): the stage runs at the
+        largest step at most this one that does (9° for 5, 8 or 10 blades, 8.57° for 7,
+        8.18° for 11; :func:`wake_stages`), a start whatever its step. 0 turns it off.
+        Allowed [0, 30]. Default 10 (fixed point at μ = 0.25, 5° wake: 21 outer iterations
+        at 5° without it).
     coarse_inflow_tolerance : float
         Grid sequencing: the coarse stage's tolerance on its inflow error (as
         ``inflow_tolerance``). Allowed (0, 1]. Default 0.05: the coarse stage only supplies
@@ -292,9 +296,7 @@ def solve_with_free_wake(problem, relaxation, coupling=None, progress=False):
     history = {key: [] for key in _HISTORY}
     history["start_seconds"] = time.perf_counter() - clock
     fine = relaxation.settings
-    stages = [fine]
-    if coupling.coarse_dpsi_deg > fine.dpsi_deg:
-        stages.insert(0, replace(fine, dpsi_deg=coupling.coarse_dpsi_deg))
+    stages = wake_stages(fine, coupling, problem.n_blades)
     history["coarse_converged"] = True
     bar = tqdm(
         desc="free-wake outer iterations",
@@ -332,6 +334,17 @@ def solve_with_free_wake(problem, relaxation, coupling=None, progress=False):
         return CoupledSolution(state, trim_history, history, relaxation.wake, coupling.as_attrs())
     finally:
         bar.close()
+
+
+def wake_stages(fine, coupling, n_blades):
+    """The wake settings of the grid sequencing's stages, coarse first: ``[fine]``, or a
+    coarse stage at the largest step at most ``coupling.coarse_dpsi_deg`` that puts every
+    blade on its grid (``WakeSettings.at_blade_step``) before it, when that step is coarser
+    than the fine one."""
+    if coupling.coarse_dpsi_deg == 0.0:
+        return [fine]
+    coarse = fine.at_blade_step(coupling.coarse_dpsi_deg, n_blades)
+    return [coarse, fine] if coarse.dpsi_deg > fine.dpsi_deg else [fine]
 
 
 _HISTORY = (

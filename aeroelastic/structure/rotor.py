@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import importlib
 import math
+import numbers
 import reprlib
 import types
 from dataclasses import dataclass, field
@@ -526,16 +527,48 @@ class Rotor:
         """The rotor with the flexure's flap, lag and torsion stiffness multiplied by factors.
 
         The paper's Sec. IV.C.5 varies each by ±25 %: ``rotor.scaled_flexure(flap=1.25)``.
+
+        Raises
+        ------
+        RotorConfigError
+            Naming the factor and its value, when it is not a number or puts the ratio outside
+            its allowed range (the message gives the factors allowed).
         """
-        f = self.flexure
-        return self.with_changes(
-            name=f"{self.name} (flexure x {flap:g}/{lag:g}/{torsion:g})",
-            flexure={
-                "flap_stiffness_ratio": f.flap_stiffness_ratio * flap,
-                "lag_stiffness_ratio": f.lag_stiffness_ratio * lag,
-                "torsion_stiffness_ratio": f.torsion_stiffness_ratio * torsion,
-            },
+        factors = {"flap": flap, "lag": lag, "torsion": torsion}
+        flexure = self._scaled(
+            "scaled_flexure",
+            "flexure",
+            {k: (f"{k}_stiffness_ratio", v) for k, v in factors.items()},
         )
+        return self.with_changes(
+            name=f"{self.name} (flexure x {flap:g}/{lag:g}/{torsion:g})", flexure=flexure
+        )
+
+    def _scaled(self, method, section, factors):
+        """``section``'s keys times factors (argument name -> (key, factor)), each product
+        checked here so that an error names the argument the user gave, not only the product."""
+        values = getattr(self, section)
+        metas = {f.name: f.metadata for f in dataclasses.fields(values)}
+        changes = {}
+        for arg, (key, factor) in factors.items():
+            if isinstance(factor, bool) or not isinstance(factor, numbers.Real):
+                raise RotorConfigError(f"{method}: {arg} = {short_repr(factor)}: expected a number")
+            base, meta = getattr(values, key), metas[key]
+            product = float(base * factor)
+            try:
+                changes[key] = _check_value(section, key, product, meta)
+            except RotorConfigError:
+                allowed = ""
+                if base > 0.0:  # the factors that keep the product in range
+                    lo, hi = meta["lo"], meta["hi"]
+                    span = {**meta, "lo": None if lo is None else lo / base}
+                    span["hi"] = None if hi is None else hi / base
+                    allowed = f"; allowed {arg}: {_span(span)}"
+                raise RotorConfigError(
+                    f"{method}: {arg} = {factor:g} makes [{section}] {key} = {base:g} x "
+                    f"{factor:g} = {product:g}, outside its allowed range {_span(meta)}{allowed}"
+                ) from None
+        return changes
 
     def uniform_blade(self):
         """The rotor with a uniform blade: flexure ratios 1 and no devices (docs/model.md §1)."""
@@ -553,15 +586,23 @@ class Rotor:
 
         The paper's Table 5c uses twice the torsion device: ``rotor.scaled_devices(torsion=2)``;
         ``scaled_devices(0, 0, 0)`` removes the devices.
+
+        Raises
+        ------
+        RotorConfigError
+            Naming the factor and its value (as :meth:`scaled_flexure`).
         """
-        d = self.devices
-        return self.with_changes(
-            name=f"{self.name} (devices x {flap:g}/{lag:g}/{torsion:g})",
-            devices={
-                "flap_stiffness_over_EI_R3": d.flap_stiffness_over_EI_R3 * flap,
-                "lag_stiffness_over_EI_R3": d.lag_stiffness_over_EI_R3 * lag,
-                "torsion_stiffness_over_GJ_R": d.torsion_stiffness_over_GJ_R * torsion,
+        devices = self._scaled(
+            "scaled_devices",
+            "devices",
+            {
+                "flap": ("flap_stiffness_over_EI_R3", flap),
+                "lag": ("lag_stiffness_over_EI_R3", lag),
+                "torsion": ("torsion_stiffness_over_GJ_R", torsion),
             },
+        )
+        return self.with_changes(
+            name=f"{self.name} (devices x {flap:g}/{lag:g}/{torsion:g})", devices=devices
         )
 
 
@@ -571,15 +612,16 @@ def _check_value(section, key, value, meta):
     where = f"[{section}] {key}"
     kind = meta["kind"]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
+        unit = "" if meta["unit"] == DIMENSIONLESS else f", unit {meta['unit']}"
         raise RotorConfigError(
-            f"{where} = {_short(value)}: expected a number ({kind.__name__}, unit {meta['unit']})"
+            f"{where} = {short_repr(value)}: expected a number ({kind.__name__}{unit})"
         )
     if kind is int and not isinstance(value, int):
-        raise RotorConfigError(f"{where} = {_short(value)}: expected an integer")
+        raise RotorConfigError(f"{where} = {short_repr(value)}: expected an integer")
     try:
         value = kind(value)
     except OverflowError:  # an integer too large for a float
-        raise RotorConfigError(f"{where} = {_short(value)}: too large a number") from None
+        raise RotorConfigError(f"{where} = {short_repr(value)}: too large a number") from None
     if not math.isfinite(value):
         raise RotorConfigError(f"{where} = {value!r}: expected a finite number")
     lo, hi = meta["lo"], meta["hi"]
@@ -588,16 +630,34 @@ def _check_value(section, key, value, meta):
     if too_low or too_high:
         why = f" ({meta['why']})" if meta["why"] else ""
         raise RotorConfigError(
-            f"{where} = {value!r} {meta['unit']}: outside the allowed range {_span(meta)}{why}"
+            f"{where} = {value!r}{_unit(meta)}: outside the allowed range {_span(meta)}{why}"
         )
     return value
+
+
+#: The unit of a dimensionless key, which the messages leave out ("n_blades = 1: outside ...").
+DIMENSIONLESS = "1"
+
+
+def _unit(meta):
+    """A key's unit after its value in a message: " ft", or nothing for a dimensionless key."""
+    return "" if meta["unit"] == DIMENSIONLESS else f" {meta['unit']}"
+
+
+def check_known_keys(section, values, allowed):
+    """Raise RotorConfigError naming the keys of table ``[section]`` not in ``allowed``."""
+    unknown = sorted(set(values) - set(allowed))
+    if unknown:
+        raise RotorConfigError(
+            f"[{section}] unknown key(s) {unknown}; allowed keys: {sorted(allowed)}"
+        )
 
 
 #: Characters of a value quoted in an error message: a huge array must not make a huge line.
 SHORT_REPR = 60
 
 
-def _short(value):
+def short_repr(value):
     """``repr(value)``, cut to :data:`SHORT_REPR` characters."""
     text = reprlib.repr(value) if isinstance(value, (list, dict, tuple)) else repr(value)
     return text if len(text) <= SHORT_REPR else text[: SHORT_REPR - 3] + "..."
@@ -606,20 +666,17 @@ def _short(value):
 def _build_section(section, cls, values):
     """Validate one table against its dataclass: unknown, missing, mistyped, out of range."""
     if not isinstance(values, dict):
-        raise RotorConfigError(f"[{section}] must be a table, got {_short(values)}")
+        raise RotorConfigError(f"[{section}] must be a table, got {short_repr(values)}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(values) - set(fields))
-    if unknown:
-        raise RotorConfigError(
-            f"[{section}] unknown key(s) {unknown}; allowed keys: {sorted(fields)}"
-        )
+    check_known_keys(section, values, fields)
     kwargs = {}
     for name, f in fields.items():
         if name not in values:
             if f.default is dataclasses.MISSING:
+                unit = f.metadata["unit"]
+                unit = "dimensionless" if unit == DIMENSIONLESS else f"unit {unit}"
                 raise RotorConfigError(
-                    f"[{section}] missing key {name!r} ({f.metadata['long_name']}, "
-                    f"unit {f.metadata['unit']})"
+                    f"[{section}] missing key {name!r} ({f.metadata['long_name']}, {unit})"
                 )
             kwargs[name] = f.default
             continue
@@ -690,16 +747,22 @@ def rotor_from_dict(data, source="<dict>"):
         Naming the key, the value and what is allowed.
     """
     if not isinstance(data, dict):
-        raise RotorConfigError(f"{source}: a rotor description must be a table, got {_short(data)}")
+        raise RotorConfigError(
+            f"{source}: a rotor description must be a table, got {short_repr(data)}"
+        )
     allowed = {"name", "description", *SECTIONS, *PASS_THROUGH_SECTIONS}
     unknown = sorted(set(data) - allowed)
     if unknown:
         raise RotorConfigError(
             f"{source}: unknown top-level key(s) {unknown}; allowed: {sorted(allowed)}"
         )
+    if "name" not in data:
+        raise RotorConfigError(
+            f"{source}: missing top-level key 'name' (the rotor's name, a string)"
+        )
     strings = {}
     for key in ("name", "description"):
-        value = data.get(key, "" if key == "description" else None)
+        value = data.get(key, "")
         if not isinstance(value, str):
             raise RotorConfigError(
                 f"{source}: top-level key {key!r} = {value!r}: expected a string"
@@ -714,7 +777,9 @@ def rotor_from_dict(data, source="<dict>"):
     for section in PASS_THROUGH_SECTIONS:
         if section in data:
             if not isinstance(data[section], dict):
-                raise RotorConfigError(f"[{section}] must be a table, got {_short(data[section])}")
+                raise RotorConfigError(
+                    f"[{section}] must be a table, got {short_repr(data[section])}"
+                )
             extra[section] = types.MappingProxyType(dict(data[section]))
     rotor = Rotor(**strings, **sections, extra_sections=types.MappingProxyType(extra))
     _check_cross_fields(rotor)
@@ -779,7 +844,8 @@ def key_tables_markdown():
         lines += ["| key | unit | meaning | allowed | why that bound |", "|---|---|---|---|---|"]
         for f in dataclasses.fields(cls):
             m = f.metadata
-            name = f"`{f.name}`" + (" (optional)" if f.default is None else "")
+            optional = f.default is not dataclasses.MISSING
+            name = f"`{f.name}`" + (" (optional)" if optional else "")
             why = m["why"] or ""
             lines.append(f"| {name} | {m['unit']} | {m['long_name']} | {_allowed(m)} | {why} |")
         lines.append("")

@@ -44,8 +44,8 @@ def read_toml(path, error, what):
     raw = path.read_bytes()
     if raw.startswith(HDF5_SIGNATURE):
         raise error(f"{path}: a netCDF (HDF5) file, not a {what} (TOML text)")
-    try:
-        text = raw.decode("utf-8")
+    try:  # a byte-order mark (Windows editors write one) is not part of the TOML text
+        text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
         raise error(f"{path}: not UTF-8 text (a binary or UTF-16 file?), not a {what}") from None
     try:

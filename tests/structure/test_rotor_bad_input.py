@@ -1,11 +1,16 @@
 """Each kind of bad rotor input raises RotorConfigError naming the key, the value and the rule."""
 
 import copy
+import re
 
 import pytest
 
 from aeroelastic import RotorConfigError, load_rotor, rotor_from_dict
+from aeroelastic.aero.free_wake import FreeWake
+from aeroelastic.aero.inflow import inflow_model
 from aeroelastic.structure.rotor import DATA_DIR
+from wake.errors import WakeInputError
+from wake.settings import WakeSettings
 
 BASE = load_rotor("bo105").to_dict()
 
@@ -53,7 +58,21 @@ _DELETE = object()
         ),
         ("main_rotor", "radius_ft", -16.2, r"radius_ft = -16.2 ft: outside the allowed range"),
         ("blade", "chord_nd", -0.08, r"chord_nd = -0.08 R: outside the allowed range \(0, 0.5\]"),
-        ("main_rotor", "n_blades", 1, r"n_blades = 1 1: outside the allowed range \[2, 12\]"),
+        # a dimensionless key's message has no unit after the value
+        ("main_rotor", "n_blades", 1, r"\] n_blades = 1: outside the allowed range \[2, 12\]$"),
+        (
+            "main_rotor",
+            "n_blades",
+            2**63 - 1,
+            r"\] n_blades = 9223372036854775807: outside the allowed range \[2, 12\]$",
+        ),
+        ("main_rotor", "n_blades", "4", r"n_blades = '4': expected a number \(int\)$"),
+        (
+            "main_rotor",
+            "n_blades",
+            _DELETE,
+            r"missing key 'n_blades' \(number of blades, dimensionless\)",
+        ),
         ("main_rotor", "precone_deg", 12.0, r"precone_deg = 12.0 deg: outside .* \[-5, 10\]"),
         ("main_rotor", "precone_deg", -6.0, r"precone_deg = -6.0 deg: outside .* \[-5, 10\]"),
         ("blade", "flap_stiffness_nd", 0.0, r"flap_stiffness_nd = 0.0"),
@@ -135,3 +154,120 @@ def test_bad_files(tmp_path):
     )
     with pytest.raises(RotorConfigError, match=r"broken.toml: invalid TOML"):
         load_rotor(broken)
+
+
+def bo105_text():
+    """The packaged rotor file without its [wake] table (the last table)."""
+    return (DATA_DIR / "bo105.toml").read_text(encoding="utf-8").split("\n[wake]")[0]
+
+
+def with_blades(n_blades, wake=None):
+    """BO-105 data with another blade count (the stated solidity and Lock number dropped)."""
+    data = copy.deepcopy(BASE)
+    data["main_rotor"]["n_blades"] = n_blades
+    del data["main_rotor"]["solidity"], data["main_rotor"]["lock_number"]
+    if wake is None:
+        del data["wake"]
+    else:
+        data["wake"] = wake
+    return data
+
+
+def test_a_wake_step_that_puts_blades_off_the_grid_is_refused_at_load(tmp_path):
+    # 24 deg divides 360 and lies in [0.5, 30], but its 15 steps do not hold 4 blades: the
+    # wake's lattice refused it only once a free-wake run had started (a traceback); the load
+    # refuses it, whatever inflow the run would use
+    path = tmp_path / "rotor.toml"
+    path.write_text(bo105_text() + "\n[wake]\ndpsi_deg = 24\n", encoding="utf-8")
+    message = (
+        r"^\[wake\] dpsi_deg = 24: 360/dpsi_deg = 15 azimuth steps, not a multiple of the 4 "
+        r"blades; allowed: 360/\(4 k\) for a whole k, in \[0.5, 30\] \(nearest: 30 and 22.5\)$"
+    )
+    with pytest.raises(RotorConfigError, match=message):
+        load_rotor(path)
+    # the steps the message offers load, for other blade counts too (5 and 7 blades: 36 steps of
+    # the 10 deg step are a multiple of neither)
+    for n_blades, dpsi in ((4, 24.0), (5, 10.0), (7, 10.0)):
+        with pytest.raises(RotorConfigError, match="azimuth steps") as error:
+            rotor_from_dict(with_blades(n_blades, {"dpsi_deg": dpsi}))
+        nearest = re.search(r"nearest: (.*)\)$", str(error.value)).group(1).split(" and ")
+        assert len(nearest) == 2
+        for step in map(float, nearest):
+            rotor_from_dict(with_blades(n_blades, {"dpsi_deg": step}))
+            assert WakeSettings(dpsi_deg=step).n_psi % n_blades == 0
+
+
+def test_the_default_wake_step_is_checked_against_the_blades_before_a_free_wake_run():
+    # no [wake] table: the rotor loads (a Drees run needs no wake), and the free wake refuses the
+    # default 5 deg (72 steps) for 5 blades before computing anything
+    rotor = rotor_from_dict(with_blades(5))
+    message = r"^\[wake\] \(dpsi_deg not set: the WakeSettings default\) dpsi_deg = 5: 360/dpsi"
+    with pytest.raises(RotorConfigError, match=message):
+        inflow_model("free-wake", rotor)
+    # settings given in Python are checked against the rotor as well
+    with pytest.raises(WakeInputError, match="not a multiple of the 4 blades"):
+        FreeWake(WakeSettings(dpsi_deg=24.0)).for_rotor(load_rotor("bo105"))
+    assert inflow_model(FreeWake(WakeSettings(dpsi_deg=9.0)), rotor).settings.n_psi == 40
+
+
+def test_an_unknown_wake_key_is_named_as_in_the_other_tables():
+    with pytest.raises(
+        RotorConfigError,
+        match=r"^\[wake\] unknown key\(s\) \['bogus_key'\]; allowed keys: \['average_tolerance', ",
+    ):
+        load_rotor("bo105").with_changes(wake={"bogus_key": 1})
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("shed_wake", '"yes"', r"^\[wake\] shed_wake = 'yes': expected true or false$"),
+        ("root_vortex", "1", r"^\[wake\] root_vortex = 1: expected true or false$"),
+        (
+            "progress",
+            '"yes"',
+            r"^\[wake\] progress = 'yes': expected true or false, or omit the key \(a progress",
+        ),
+    ],
+)
+def test_a_wake_switch_is_asked_for_in_toml_spelling(tmp_path, key, value, message):
+    path = tmp_path / "rotor.toml"
+    path.write_text(bo105_text() + f"\n[wake]\n{key} = {value}\n", encoding="utf-8")
+    with pytest.raises(RotorConfigError, match=message):
+        load_rotor(path)
+    path.write_text(bo105_text() + f"\n[wake]\n{key} = false\n", encoding="utf-8")
+    assert load_rotor(path).extra_sections["wake"][key] is False
+
+
+def test_scaling_names_the_factor_the_user_gave():
+    rotor = load_rotor("bo105")  # flexure ratios 0.7, torsion device 0.116
+    message = (
+        r"^scaled_flexure: flap = -1 makes \[flexure\] flap_stiffness_ratio = 0.7 x -1 = -0.7, "
+        r"outside its allowed range \(0, 10\]; allowed flap: \(0, 14.2857\]$"
+    )
+    with pytest.raises(RotorConfigError, match=message):
+        rotor.scaled_flexure(flap=-1)
+    # the factor range stated is the real one: 10/0.7 = 14.2857
+    assert rotor.scaled_flexure(lag=14.285).flexure.lag_stiffness_ratio == pytest.approx(9.9995)
+    with pytest.raises(RotorConfigError, match=r"^scaled_flexure: lag = 14.286 makes"):
+        rotor.scaled_flexure(lag=14.286)
+    with pytest.raises(RotorConfigError, match=r"^scaled_devices: torsion = -2 makes \[devices\]"):
+        rotor.scaled_devices(torsion=-2.0)
+    with pytest.raises(
+        RotorConfigError, match=r"^scaled_flexure: torsion = 'x': expected a number"
+    ):
+        rotor.scaled_flexure(torsion="x")
+
+
+def test_an_empty_rotor_file_names_the_missing_key(tmp_path):
+    path = tmp_path / "empty.toml"
+    path.write_text("", encoding="utf-8")
+    with pytest.raises(RotorConfigError, match=r"empty.toml: missing top-level key 'name' \("):
+        load_rotor(path)
+
+
+def test_a_rotor_file_with_a_byte_order_mark_loads(tmp_path):
+    # Windows editors save UTF-8 with a BOM (EF BB BF), which tomllib reads as a bad statement
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + (DATA_DIR / "bo105.toml").read_bytes())
+    assert load_rotor(path) == load_rotor("bo105")
