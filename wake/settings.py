@@ -19,14 +19,12 @@ ROOT_WAKE_MODELS = ("auto", "concentrated", "distributed")
 DPSI_RANGE_DEG = (0.5, 30.0)
 
 
-def blade_steps(n_psi, n_blades):
-    """The azimuth step counts nearest ``n_psi`` that are multiples of ``n_blades`` and give
-    an allowed Δψ (:data:`DPSI_RANGE_DEG`): ``(fewer, more)`` steps, either None if there is
-    none on that side; ``n_psi`` itself when it is a multiple."""
-    low = n_psi // n_blades * n_blades
-    high = low if low == n_psi else low + n_blades
+def nearest_blade_steps(n_psi, n_blades):
+    """The step counts next to ``n_psi`` (not a multiple of ``n_blades``) that are multiples of
+    ``n_blades`` and give an allowed Δψ (:data:`DPSI_RANGE_DEG`): fewer first, at most two."""
+    fewer = n_psi // n_blades * n_blades
     fewest, most = (round(360.0 / d) for d in DPSI_RANGE_DEG[::-1])
-    return (low if low >= fewest else None), (high if high <= most else None)
+    return [n for n in (fewer, fewer + n_blades) if fewest <= n <= most]
 
 
 @dataclass(frozen=True)
@@ -37,8 +35,9 @@ class WakeSettings:
     ----------
     dpsi_deg : float
         Azimuth and wake-age step Δψ = Δζ, degrees; 360/Δψ must be a whole multiple of the
-        number of blades. Allowed [0.5, 30] (a finer step is 720 and more markers per turn of
-        each vortex: beyond any use, and quadratic in memory). Default 5.
+        number of blades (:meth:`require_blades`, at a rotor file's load). Allowed [0.5, 30]
+        (a finer step is 720 and more markers per turn of each vortex: beyond any use, and
+        quadratic in memory). Default 5.
     n_free_turns : int
         Free (relaxed) tip-vortex turns behind each blade. Allowed [1, 20]. Default 4.
     far_wake : {"none", "extend"}
@@ -325,12 +324,13 @@ class WakeSettings:
         """Raise :class:`WakeInputError` unless the ``n_psi`` steps are a multiple of
         ``n_blades`` (every blade on the azimuth grid), naming the nearest allowed steps."""
         if self.n_psi % n_blades:
-            nearest = [f"{360.0 / n:.12g}" for n in blade_steps(self.n_psi, n_blades) if n]
+            # 12 digits: a value copied from the message passes the test that 360/Δψ is whole
+            nearest = [f"{360.0 / n:.12g}" for n in nearest_blade_steps(self.n_psi, n_blades)]
             lo, hi = (f"{d:g}" for d in DPSI_RANGE_DEG)
             raise WakeInputError(
                 f"dpsi_deg = {self.dpsi_deg:g}: 360/dpsi_deg = {self.n_psi} azimuth steps, not a "
                 f"multiple of the {n_blades} blades; allowed: 360/({n_blades} k) for a whole k, "
-                f"in [{lo}, {hi}] (nearest: {' and '.join(nearest)})"
+                f"in [{lo}, {hi}]" + (f" (nearest: {' and '.join(nearest)})" if nearest else "")
             )
 
     def as_attrs(self):
