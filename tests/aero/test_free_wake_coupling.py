@@ -363,7 +363,7 @@ def test_a_coarse_stage_that_does_not_converge_hands_its_state_to_the_fine_stage
         return converged, problem, f"after {settings.dpsi_deg:g}", [0.0]
 
     monkeypatch.setattr("aeroelastic.aero.free_wake_coupling._iterate", fake_iterate)
-    problem = SimpleNamespace(solve=lambda: ("drees start", []), fine_fails=False)
+    problem = SimpleNamespace(solve=lambda: ("drees start", []), fine_fails=False, n_blades=4)
     relaxation = SimpleNamespace(settings=fine, wake=None)
     solution = solve_with_free_wake(problem, relaxation)
     assert calls == [(10.0, "drees start"), (5.0, "after 10")] and solution.state == "after 5"
@@ -392,7 +392,7 @@ def test_a_wake_relaxation_that_fails_in_the_coarse_stage_leaves_the_fine_stage_
         return True, problem, f"after {settings.dpsi_deg:g}", [0.0]
 
     monkeypatch.setattr("aeroelastic.aero.free_wake_coupling._iterate", fake_iterate)
-    problem = SimpleNamespace(solve=lambda: ("drees start", []), fine_fails=False)
+    problem = SimpleNamespace(solve=lambda: ("drees start", []), fine_fails=False, n_blades=4)
     relaxation = SimpleNamespace(settings=fine, wake=None)
     solution = solve_with_free_wake(problem, relaxation)
     assert calls == [(10.0, "drees start"), (5.0, "drees start")]
