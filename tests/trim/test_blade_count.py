@@ -1,5 +1,7 @@
 """Any blade count: the azimuth grid follows N_b, and the hub passes only the N_b/rev family."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -13,10 +15,13 @@ BO105 = load_rotor("bo105")
 
 
 def with_blades(n_blades):
-    """The BO-105 with another blade count and the same blade (solidity N_b c / π R)."""
+    """The BO-105 with another blade count and the same blade (solidity N_b c / π R), and a
+    free-wake step that puts every blade on its grid (the load checks it): 5° or the next
+    finer (4.8° for 5 blades)."""
     main = {**BO105.to_dict()["main_rotor"], "n_blades": n_blades}
     main["solidity"] = BO105.main_rotor.solidity * n_blades / BO105.main_rotor.n_blades
-    return BO105.with_changes(main_rotor=main)
+    dpsi = 360.0 / (n_blades * math.ceil(72 / n_blades))
+    return BO105.with_changes(main_rotor=main, wake={"dpsi_deg": dpsi})
 
 
 @pytest.mark.parametrize("n_blades", [3, 5])
