@@ -65,13 +65,15 @@ def wake_settings_from_rotor(rotor, **overrides):
     check_known_keys("wake", values, fields)
     for name, value in values.items():  # in the file's spelling (true/false), not Python's
         kind = fields[name].type
-        if kind in (bool, bool | None) and not isinstance(value, bool):
-            if value is None and kind is not bool:
-                continue
+        switch = kind in (bool, bool | None)
+        if switch and not isinstance(value, bool) and not (value is None and kind is not bool):
             omit = "" if kind is bool else ", or omit the key (a progress bar on a terminal only)"
             raise RotorConfigError(
                 f"[wake] {name} = {short_repr(value)}: expected true or false{omit}"
             )
+        if not switch and isinstance(value, bool):
+            what = "a string" if kind is str else "a number"
+            raise RotorConfigError(f"[wake] {name} = {short_repr(value)}: expected {what}")
     try:
         settings = WakeSettings(**values)
     except (TypeError, WakeInputError) as exc:  # a value out of range

@@ -658,7 +658,10 @@ SHORT_REPR = 60
 
 
 def short_repr(value):
-    """``repr(value)``, cut to :data:`SHORT_REPR` characters."""
+    """``repr(value)``, cut to :data:`SHORT_REPR` characters; a boolean as the file writes it
+    (``true``, not ``True``)."""
+    if isinstance(value, bool):
+        return str(value).lower()
     text = reprlib.repr(value) if isinstance(value, (list, dict, tuple)) else repr(value)
     return text if len(text) <= SHORT_REPR else text[: SHORT_REPR - 3] + "..."
 

@@ -47,7 +47,7 @@ _DELETE = object()
             r"\[main_rotor\] radius_ft = '16.2': expected a number",
         ),
         ("main_rotor", "n_blades", 4.0, r"\[main_rotor\] n_blades = 4.0: expected an integer"),
-        ("blade", "chord_nd", True, r"\[blade\] chord_nd = True: expected a number"),
+        ("blade", "chord_nd", True, r"\[blade\] chord_nd = true: expected a number"),  # as TOML
         ("blade", "chord_nd", [0.08], r"expected a number"),
         # non-physical values
         (
@@ -237,6 +237,21 @@ def test_a_wake_switch_is_asked_for_in_toml_spelling(tmp_path, key, value, messa
         load_rotor(path)
     path.write_text(bo105_text() + f"\n[wake]\n{key} = false\n", encoding="utf-8")
     assert load_rotor(path).extra_sections["wake"][key] is False
+
+
+@pytest.mark.parametrize(
+    ("key", "message"),
+    [
+        ("release_height", "expected a number"),
+        ("max_iterations", "expected a number"),
+        ("core", "expected a string"),
+    ],
+)
+def test_a_boolean_for_another_wake_key_is_written_as_in_the_file(tmp_path, key, message):
+    path = tmp_path / "rotor.toml"
+    path.write_text(bo105_text() + f"\n[wake]\n{key} = true\n", encoding="utf-8")
+    with pytest.raises(RotorConfigError, match=rf"^\[wake\] {key} = true: {message}$"):
+        load_rotor(path)
 
 
 def test_scaling_names_the_factor_the_user_gave():
