@@ -611,9 +611,9 @@ def _root_load_report(ds):
             )
     if paper is not None:
         lines += [
-            "T.2b: |printed value|, in a unit the paper leaves ambiguous (docs/model.md sec. 5,",
-            "aeroelastic/data/reference/paper_tables.toml): the two rows' amplitudes are not on",
-            "one scale; compare their n/rev over 1/rev ratios",
+            "Table 2b: |printed value|, in a unit the paper leaves ambiguous (docs/model.md",
+            "sec. 5, aeroelastic/data/reference/paper_tables.toml): the two rows' amplitudes are",
+            "not on one scale; compare their n/rev over 1/rev ratios",
         ]
     return lines
 
