@@ -93,34 +93,22 @@ def schedule_from_dict(data, source="<dict>"):
     return schedule
 
 
-#: The first bytes of a netCDF-3 classic (CDF-1) and 64-bit-offset (CDF-2) file.
-NETCDF3_SIGNATURES = (b"CDF\x01", b"CDF\x02")
-
-
 def read_schedule(path):
     """Read a schedule file (format in this module's docstring).
 
     Raises
     ------
     ScheduleFileError
-        Besides what :func:`~aeroelastic.structure.toml_file.read_toml` refuses: an empty
-        file (it would read as no variation, the baseline, without a word), and a netCDF-3
-        file (not TOML, nor the netCDF-4 of an optimum).
+        Besides what :func:`~aeroelastic.structure.toml_file.read_toml` refuses (a netCDF-3
+        file among them): an empty file (it would read as no variation, the baseline,
+        without a word).
     """
     path = Path(path)
-    if path.is_file():
-        with open(path, "rb") as f:
-            head = f.read(len(NETCDF3_SIGNATURES[0]))
-        if not head:
-            raise ScheduleFileError(
-                f"{path}: an empty file (0 bytes); a schedule file has a [device] table of "
-                "harmonics, e.g. [flap] 2 = { amplitude_pct = 18.4, phase_deg = 44.4 }"
-            )
-        if head in NETCDF3_SIGNATURES:
-            raise ScheduleFileError(
-                f"{path}: a netCDF-3 classic file, which is not supported; give a schedule "
-                "TOML file or a netCDF-4 (HDF5) file of rotorvib optimize --out"
-            )
+    if path.is_file() and path.stat().st_size == 0:
+        raise ScheduleFileError(
+            f"{path}: an empty file (0 bytes); a schedule file has a [device] table of "
+            "harmonics, e.g. [flap] 2 = { amplitude_pct = 18.4, phase_deg = 44.4 }"
+        )
     return schedule_from_dict(read_toml(path, ScheduleFileError, "schedule file"), source=str(path))
 
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import tomllib
 from pathlib import Path
 
-from aeroelastic.results.netcdf_io import HDF5_SIGNATURE
+from aeroelastic.results.netcdf_io import HDF5_SIGNATURE, NETCDF3_SIGNATURES
 
 #: Largest input file read (bytes): a rotor or schedule file is a few kB; 10 MB is a mistake.
 MAX_BYTES = 10_000_000
@@ -44,6 +44,8 @@ def read_toml(path, error, what):
     raw = path.read_bytes()
     if raw.startswith(HDF5_SIGNATURE):
         raise error(f"{path}: a netCDF (HDF5) file, not a {what} (TOML text)")
+    if raw.startswith(NETCDF3_SIGNATURES):
+        raise error(f"{path}: a netCDF-3 classic file (not supported), not a {what} (TOML text)")
     try:  # a byte-order mark (Windows editors write one) is not part of the TOML text
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:

@@ -286,3 +286,12 @@ def test_a_rotor_file_with_a_byte_order_mark_loads(tmp_path):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + (DATA_DIR / "bo105.toml").read_bytes())
     assert load_rotor(path) == load_rotor("bo105")
+
+
+@pytest.mark.parametrize("signature", [b"CDF\x01", b"CDF\x02"])
+def test_a_netcdf3_file_as_a_rotor_file_is_named(tmp_path, signature):
+    # it was reported as invalid TOML at line 1, which sends a user to look for a typo
+    path = tmp_path / "result.nc"
+    path.write_bytes(signature + b"\x00\x00\x00\x00garbage")
+    with pytest.raises(RotorConfigError, match="a netCDF-3 classic file"):
+        load_rotor(path)
