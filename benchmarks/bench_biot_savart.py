@@ -23,7 +23,9 @@ being linear in M) to 1e-12 of the largest velocity.
 
 The column "overhead" is the share of the Taichi call spent outside its kernel launch (checks,
 chain detection, table, the blocks' sum: :func:`wake.biot_savart.prepared_launch` timed alone,
-alternately with the rest).
+alternately with the rest); "kernels" is the Taichi kernel launch against the Numba kernel
+launch, each on its prepared arrays (Numba's columns, link constants and output allocated
+beforehand), the kernels compared like for like.
 
 Run: ``.venv/bin/python benchmarks/bench_biot_savart.py``; with ``--baseline FILE`` (an older
 wake/biot_savart.py, e.g. ``git show REV:wake/biot_savart.py``) that version's kernels are timed
@@ -104,16 +106,22 @@ def _numba_kernels():
         length2 = np.einsum("nk,nk->n", r0, r0)
         return (*_columns(r0), gamma / (4 * np.pi), (core_radius**2 * length2) ** 2)
 
-    def run_segments(points, seg_start, seg_end, gamma, core_radius):
+    def prepare_segments(points, seg_start, seg_end, gamma, core_radius):
+        """The call split at its kernel launch: returns the launch (no arguments)."""
         out = [np.empty(len(points)) for _ in range(3)]
         consts = link_constants(seg_end - seg_start, gamma, core_radius)
-        segments(*_columns(points), *_columns(seg_start), *consts, *out)
-        return np.column_stack(out)
+        columns = (*_columns(points), *_columns(seg_start), *consts, *out)
 
-    def run_filaments(points, nodes, gamma, core_radius):
+        def launch():
+            segments(*columns)
+            return np.column_stack(out)
+
+        return launch
+
+    def prepare_filaments(points, nodes, gamma, core_radius):
         """``nodes`` (F, K + 1, 3): F filaments of K segments; gamma, core_radius (F, K). The
         filaments are walked as one chain of nodes (one loop: faster than a loop per filament,
-        measured 420 against 265 M interactions/s on one core)."""
+        measured 420 against 265 M interactions/s on one core). Returns the launch."""
         flat = nodes.reshape(-1, 3)
         r0 = np.zeros_like(flat)
         r0[:-1] = flat[1:] - flat[:-1]
@@ -121,10 +129,15 @@ def _numba_kernels():
         link[:, :, :-1] = gamma, core_radius  # the link leaving a filament's last node: Γ = 0
         consts = link_constants(r0, link[0].ravel(), link[1].ravel())
         out = [np.empty(len(points)) for _ in range(3)]
-        filaments(*_columns(points), *_columns(flat), *consts, *out)
-        return np.column_stack(out)
+        columns = (*_columns(points), *_columns(flat), *consts, *out)
 
-    return run_segments, run_filaments
+        def launch():
+            filaments(*columns)
+            return np.column_stack(out)
+
+        return launch
+
+    return prepare_segments, prepare_filaments
 
 
 def _columns(xyz):
@@ -164,46 +177,49 @@ def _best_times(calls, repeats=5, clock=time.perf_counter, budget=2.0, max_repea
 
 
 def _case(kind, n, rng, numba_runs, taichi_runs, clock):
-    """Rates (M interactions/s) of each Taichi version and Numba, of the current version's kernel
-    launch alone, and of NumPy on one case, with the accuracy checked."""
-    run_segments, run_filaments = numba_runs
+    """Rates (M interactions/s) on one case, with the accuracy checked: the whole calls of each
+    Taichi version and of Numba, the two kernel launches alone (the current Taichi version's
+    and Numba's), and NumPy."""
+    prepare_segments, prepare_filaments = numba_runs
     if kind == "segments":
         points = rng.uniform(-1.5, 1.5, size=(n, 3))
         start = rng.uniform(-1.5, 1.5, size=(n, 3))
         end = start + 0.05 * rng.normal(size=(n, 3))
         gamma, rc = rng.normal(size=n) * 0.01, np.full(n, 0.01)
 
-        def numba_call(p):
-            return run_segments(p, start, end, gamma, rc)
+        def numba_prepared(p):
+            return prepare_segments(p, start, end, gamma, rc)
     else:
         points, nodes = _helices(n, rng)
         gamma = rng.normal(size=(N_FILAMENTS, nodes.shape[1] - 1)) * 0.01
         rc = np.full(gamma.shape, 0.01)
         start, end = nodes[:, :-1].reshape(-1, 3), nodes[:, 1:].reshape(-1, 3)
 
-        def numba_call(p):
-            return run_filaments(p, nodes, gamma, rc)
+        def numba_prepared(p):
+            return prepare_filaments(p, nodes, gamma, rc)
 
     args = (start, end, gamma.ravel(), rc.ravel())
-    # the current version's kernel launch alone: the rest of its call is the call's overhead
-    kernel_alone = prepared_launch(*_check_inputs(points, *args)[:5], "vatistas", 2.0)
-    calls = [lambda f=f: f(points, *args) for f in taichi_runs] + [lambda: numba_call(points)]
-    calls.append(kernel_alone)
+    # the kernel launches alone: the rest of each call is that call's overhead
+    taichi_kernel = prepared_launch(*_check_inputs(points, *args)[:5], "vatistas", 2.0)
+    numba_kernel = numba_prepared(points)
+    calls = [lambda f=f: f(points, *args) for f in taichi_runs]
+    calls += [lambda: numba_prepared(points)(), taichi_kernel, numba_kernel]
     for f in taichi_runs:
         f(points[:10], *args)  # compile / load from cache
-    numba_call(points[:10])
+    numba_prepared(points[:10])()
     times, results = _best_times(calls, clock=clock)
-    *times, kernel_time = times
     sub = points[:NUMPY_POINTS]
     (t_np,), (v_np,) = _best_times(
         [lambda: induced_velocity(sub, *args, backend="numpy")], 1, clock, max_repeats=1
     )
     scale = np.abs(v_np).max()
-    for v in [*results[:-1], results[-1][0]]:  # the launch alone keeps the batch axis
+    results[-2] = results[-2][0]  # the Taichi launch keeps the batch axis
+    for v in results:
         error = np.abs(v[:NUMPY_POINTS] - v_np).max() / scale
         assert error <= AGREEMENT, f"a kernel differs from the NumPy reference by {error:.1e}"
     work = len(points) * len(start) / 1e6
-    return [work / t for t in times], work / kernel_time, len(sub) * len(start) / 1e6 / t_np
+    rates = [work / t for t in times]
+    return rates[:-2], rates[-2:], len(sub) * len(start) / 1e6 / t_np
 
 
 def _load_baseline(path):
@@ -249,18 +265,19 @@ def main(argv=None):
     print(
         f"{'case':>9} {'M = N':>7} "
         + " ".join(f"{c:>8}" for c in [*names, "Numba", "NumPy"])
-        + "".join(f"{c:>13}" for c in [*ratios, "Taichi/NumPy", "overhead"])
+        + "".join(f"{c:>13}" for c in [*ratios, "Taichi/NumPy", "overhead", "kernels"])
     )
     rows = []
     for kind in ("segments", "filaments"):
         for n in SIZES:
-            rates, kernel_rate, numpy_rate = _case(kind, n, rng, numba_runs, taichi_runs, clock)
+            rates, kernels, numpy_rate = _case(kind, n, rng, numba_runs, taichi_runs, clock)
             rows.append((kind, n, *rates, numpy_rate))
             figures = [f"{r:>8.1f}" for r in rates] + [f"{numpy_rate:>8.2f}"]
             quotients = [f"{r / rates[-1]:>13.2f}" for r in rates[:-1]]
             quotients.append(f"{rates[0] / numpy_rate:>13.0f}")
-            # the share of the Taichi call outside its kernel launch
-            quotients.append(f"{1.0 - rates[0] / kernel_rate:>12.1%}")
+            # the share of the Taichi call outside its kernel launch, and launch against launch
+            quotients.append(f"{1.0 - rates[0] / kernels[0]:>12.1%}")
+            quotients.append(f"{kernels[0] / kernels[1]:>13.2f}")
             print(f"{kind:>9} {n:>7} " + " ".join(figures) + "".join(quotients), flush=True)
     print(f"load average at end: {os.getloadavg()[0]:.2f}")
     return rows
