@@ -324,8 +324,8 @@ class WakeSettings:
         """Raise :class:`WakeInputError` unless the ``n_psi`` steps are a multiple of
         ``n_blades`` (every blade on the azimuth grid), naming the nearest allowed steps."""
         if self.n_psi % n_blades:
-            # 12 digits: a value copied from the message passes the test that 360/Δψ is whole
-            nearest = [f"{360.0 / n:.12g}" for n in nearest_blade_steps(self.n_psi, n_blades)]
+            # 15 digits: a value copied from the message passes the test that 360/Δψ is whole
+            nearest = [f"{360.0 / n:.15g}" for n in nearest_blade_steps(self.n_psi, n_blades)]
             lo, hi = (f"{d:g}" for d in DPSI_RANGE_DEG)
             raise WakeInputError(
                 f"dpsi_deg = {self.dpsi_deg:g}: 360/dpsi_deg = {self.n_psi} azimuth steps, not a "

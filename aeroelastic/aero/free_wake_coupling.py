@@ -341,7 +341,7 @@ def wake_stages(fine, coupling, n_blades):
     coarse stage at the largest step at most ``coupling.coarse_dpsi_deg`` that puts every
     blade on its grid (``WakeSettings.at_blade_step``) before it, when that step is coarser
     than the fine one."""
-    if coupling.coarse_dpsi_deg == 0.0:
+    if coupling.coarse_dpsi_deg <= fine.dpsi_deg:  # off (0), or no coarser than the fine wake
         return [fine]
     coarse = fine.at_blade_step(coupling.coarse_dpsi_deg, n_blades)
     return [coarse, fine] if coarse.dpsi_deg > fine.dpsi_deg else [fine]

@@ -254,22 +254,32 @@ def _probe_directory(directory):
 
 
 def _figure_formats():
-    """The file extensions Matplotlib can save a figure as (png, pdf, svg, ...)."""
+    """The file extensions Matplotlib can save a figure as here (png, pdf, svg, ...): pgf only
+    where its TeX system is installed (Matplotlib lists it anyway, then fails on saving)."""
+    import shutil
+
+    from matplotlib import rcParams
     from matplotlib.figure import Figure
 
-    return Figure().canvas.get_supported_filetypes()
+    formats = dict(Figure().canvas.get_supported_filetypes())
+    if not shutil.which(rcParams["pgf.texsystem"]):
+        formats.pop("pgf", None)
+    return formats
 
 
 def _check_output_file(parser, option, path, overwrite, figure=False):
     """Before any computing: ``path`` can be written as a file (its directory exists and takes
     a new file, it is not a directory; a ``figure`` has an extension Matplotlib saves) and,
     unless ``overwrite``, is not an existing file."""
-    if not path:
+    if path is None:
         return
+    if not str(path).strip():
+        parser.error(f"{option} {path!r}: an empty path; give a file name")
     target = Path(path)
     if target.is_dir():
         parser.error(f"{option} {path}: a directory; give a file name")
-    directory = target.resolve().parent
+    # the directory the atomic write creates its temporary file in (a link is replaced itself)
+    directory = target.absolute().parent
     if not directory.is_dir():
         parser.error(f"{option} {path}: the directory does not exist")
     if figure:
@@ -293,9 +303,9 @@ def _check_outputs(parser, overwrite, files, figures=()):
     are the same file (the second would overwrite the first)."""
     seen = {}
     for option, path in files:
-        if not path:
-            continue
         _check_output_file(parser, option, path, overwrite, figure=option in figures)
+        if path is None:
+            continue
         resolved = Path(path).resolve()
         if resolved in seen:
             parser.error(f"{seen[resolved]} and {option} are the same file {path}: give two paths")
@@ -1186,9 +1196,16 @@ def reproduce_command(parser):
             parser.error(f"--studies {args.studies}: unknown {unknown}; allowed {list(STUDIES)}")
         _check_output_dir(parser, "--out", args.out)  # last: it creates the directory
         print(f"rotorvib reproduce: {inflow_note(args.inflow)}")
-        outcomes = reproduce(
-            args.out, quick=args.quick, inflow=args.inflow, workers=args.workers, names=names
-        )
+        try:
+            outcomes = reproduce(
+                args.out, quick=args.quick, inflow=args.inflow, workers=args.workers, names=names
+            )
+        except OSError as exc:  # the report (a study's own files fail as that study's error)
+            where = exc.filename or args.out
+            raise OutputWriteError(
+                f"--out {args.out}: {where} not written ({exc.strerror or exc}); the finished "
+                "studies' files are kept, a rerun resumes from them"
+            ) from None
         for o in outcomes:
             status = f"FAILED: {o.error}" if o.error else "ok"
             print(f"{o.study.name:<24}{o.seconds:8.1f} s  {status}")

@@ -111,9 +111,9 @@ def save_figure(figure, path, **savefig):
 
 #: The first bytes of every HDF5 (hence netCDF-4) file.
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
-#: The first bytes of a netCDF-3 classic (CDF-1) and 64-bit-offset (CDF-2) file, which this
-#: project does not read.
-NETCDF3_SIGNATURES = (b"CDF\x01", b"CDF\x02")
+#: The first bytes of the netCDF-3 formats (classic CDF-1, 64-bit offset CDF-2, 64-bit data
+#: CDF-5), which this project does not read.
+NETCDF3_SIGNATURES = (b"CDF\x01", b"CDF\x02", b"CDF\x05")
 
 
 def is_netcdf4(path):

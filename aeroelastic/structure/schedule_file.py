@@ -14,7 +14,6 @@ of ΔKⁿ sin(nψ + φₙ), or the cos/sin parts in % of K̄::
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -100,16 +99,17 @@ def read_schedule(path):
     ------
     ScheduleFileError
         Besides what :func:`~aeroelastic.structure.toml_file.read_toml` refuses (a netCDF-3
-        file among them): an empty file (it would read as no variation, the baseline,
-        without a word).
+        file among them): a file with no table at all, empty or only comments (it would read
+        as no variation, the baseline, without a word).
     """
-    path = Path(path)
-    if path.is_file() and path.stat().st_size == 0:
+    data = read_toml(path, ScheduleFileError, "schedule file")
+    if not data:
         raise ScheduleFileError(
-            f"{path}: an empty file (0 bytes); a schedule file has a [device] table of "
-            "harmonics, e.g. [flap] 2 = { amplitude_pct = 18.4, phase_deg = 44.4 }"
+            f"{path}: no table (an empty file, or comments only); a schedule file has a "
+            "[device] table of harmonics, e.g. [flap] 2 = { amplitude_pct = 18.4, "
+            "phase_deg = 44.4 }"
         )
-    return schedule_from_dict(read_toml(path, ScheduleFileError, "schedule file"), source=str(path))
+    return schedule_from_dict(data, source=str(path))
 
 
 def schedule_to_toml(schedule):

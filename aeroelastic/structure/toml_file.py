@@ -45,7 +45,7 @@ def read_toml(path, error, what):
     if raw.startswith(HDF5_SIGNATURE):
         raise error(f"{path}: a netCDF (HDF5) file, not a {what} (TOML text)")
     if raw.startswith(NETCDF3_SIGNATURES):
-        raise error(f"{path}: a netCDF-3 classic file (not supported), not a {what} (TOML text)")
+        raise error(f"{path}: a netCDF-3 file (not supported), not a {what} (TOML text)")
     try:  # a byte-order mark (Windows editors write one) is not part of the TOML text
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:

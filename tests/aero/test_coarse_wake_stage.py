@@ -6,6 +6,7 @@ import math
 import pytest
 
 from aeroelastic.aero.free_wake_coupling import CouplingSettings, wake_stages
+from wake.errors import WakeInputError
 from wake.lattice import WakeLattice
 from wake.settings import WakeSettings
 
@@ -32,3 +33,15 @@ def test_no_coarse_stage_when_off_or_not_coarser():
         15.0,
         10.0,
     ]
+    # a coarse step below the wake's own range, finer than the fine wake, is no stage (it raised
+    # from the blade-step search before)
+    fine = WakeSettings(dpsi_deg=4.8)
+    assert wake_stages(fine, CouplingSettings(coarse_dpsi_deg=0.3), 5) == [fine]
+
+
+def test_a_suggested_step_copied_from_the_message_is_accepted():
+    # every step count the wake allows: the message's digits must give 360/dpsi whole again
+    for n_psi in range(12, 721):
+        WakeSettings(dpsi_deg=float(f"{360.0 / n_psi:.15g}"))
+    with pytest.raises(WakeInputError, match=r"nearest: 1\.26315789473684 and 1\.24137931034483"):
+        WakeSettings(dpsi_deg=1.25).require_blades(5)

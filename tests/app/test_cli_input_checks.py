@@ -131,6 +131,40 @@ def test_a_write_failing_after_the_computing_is_one_line_and_exit_status_4(monke
     assert "\n" not in err and "Traceback" not in err
 
 
+def test_a_report_write_failing_in_reproduce_is_one_line_and_exit_status_4(
+    tmp_path, monkeypatch, capsys
+):
+    # the studies' own files fail as that study's error; the report is written by reproduce()
+    def failing_reproduce(out, **kwargs):
+        raise OSError(28, "No space left on device", str(Path(out) / "report.md"))
+
+    monkeypatch.setattr("aeroelastic.app.reproduce.reproduce", failing_reproduce)
+    out = tmp_path / "run"
+    assert main(["reproduce", "--quick", "--out", str(out)]) == EXIT_WRITE_FAILED
+    err = capsys.readouterr().err.strip()
+    assert "report.md not written (No space left on device)" in err
+    assert "\n" not in err and "Traceback" not in err
+
+
+def test_an_empty_output_path_is_refused(capsys, no_computing):
+    # it had written nothing and exited 0
+    assert "an empty path" in _refused(["modes", "--out", ""], capsys)
+    assert not no_computing
+
+
+def test_pgf_is_a_figure_format_only_with_its_tex_system(tmp_path, capsys, no_computing):
+    import shutil
+
+    from matplotlib import rcParams
+
+    if shutil.which(rcParams["pgf.texsystem"]):
+        pytest.skip("the pgf TeX system is installed here")
+    # Matplotlib lists pgf, then fails on saving after the computing
+    err = _refused(["control-loop", "--mu", "0.3", "--figure", str(tmp_path / "a.pgf")], capsys)
+    assert "the extension .pgf is not a figure format" in err
+    assert not no_computing
+
+
 @pytest.mark.parametrize(
     ("name", "message"),
     [
@@ -215,7 +249,11 @@ def test_a_damaged_netcdf_stiffness_is_one_line(tmp_path, capsys, no_computing):
 
 @pytest.mark.parametrize(
     ("kind", "message"),
-    [("empty", "an empty file (0 bytes)"), ("netcdf3", "a netCDF-3 classic file")],
+    [
+        ("empty", "no table (an empty file, or comments only)"),
+        ("comments", "no table (an empty file, or comments only)"),
+        ("netcdf3", "a netCDF-3 file"),
+    ],
 )
 def test_an_empty_or_netcdf3_stiffness_file_is_refused(
     tmp_path, capsys, no_computing, kind, message
@@ -223,6 +261,8 @@ def test_an_empty_or_netcdf3_stiffness_file_is_refused(
     path = tmp_path / f"{kind}.file"
     if kind == "empty":
         path.write_bytes(b"")  # read as TOML it is no variation: the baseline, silently
+    elif kind == "comments":
+        path.write_bytes(b"\xef\xbb\xbf# flap 2/rev to come\n\n")  # a BOM, a comment, a blank
     else:  # a real netCDF-3 classic file (SciPy's writer): was "invalid TOML"
         xr.Dataset({"x": ((), 1.0)}).to_netcdf(path, engine="scipy")
         assert path.read_bytes()[:4] in (b"CDF\x01", b"CDF\x02")

@@ -288,10 +288,10 @@ def test_a_rotor_file_with_a_byte_order_mark_loads(tmp_path):
     assert load_rotor(path) == load_rotor("bo105")
 
 
-@pytest.mark.parametrize("signature", [b"CDF\x01", b"CDF\x02"])
+@pytest.mark.parametrize("signature", [b"CDF\x01", b"CDF\x02", b"CDF\x05"])
 def test_a_netcdf3_file_as_a_rotor_file_is_named(tmp_path, signature):
     # it was reported as invalid TOML at line 1, which sends a user to look for a typo
     path = tmp_path / "result.nc"
     path.write_bytes(signature + b"\x00\x00\x00\x00garbage")
-    with pytest.raises(RotorConfigError, match="a netCDF-3 classic file"):
+    with pytest.raises(RotorConfigError, match="a netCDF-3 file"):
         load_rotor(path)
