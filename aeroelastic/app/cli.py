@@ -492,9 +492,7 @@ def _read_stiffness(path):
         return read_schedule(path)  # a schedule file, or the one-line error of a bad path
     try:
         ds = read_dataset(path)
-    except (ValueError, OSError, KeyError, RuntimeError) as exc:
-        # a truncated or damaged file: h5py reports a bad superblock, object header or
-        # checksum as any of these, with its reason
+    except (ValueError, OSError) as exc:  # truncated or damaged (h5py's reason), unreadable
         reason = str(exc).removeprefix(f"{path}: ")  # read_dataset's messages name the path
         raise InputError(f"--stiffness {path}: {reason}") from None
     try:

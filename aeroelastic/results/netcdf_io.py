@@ -128,15 +128,27 @@ def read_dataset(path):
     Raises
     ------
     ValueError
-        If ``path`` is not a readable netCDF-4 file: checked with h5py before h5netcdf opens
-        it (h5netcdf leaves a half-built file object behind when the open fails).
+        If ``path`` is not a readable netCDF-4 file: its headers checked with h5py before
+        h5netcdf opens it (h5netcdf leaves a half-built file object behind when the open
+        fails), and a failure in reading the data too, with h5py's reason.
     """
     if not is_netcdf4(path):
         raise ValueError(f"{path}: not a netCDF-4 (HDF5) file")
     try:
-        with h5py.File(path, "r"):
-            pass
-    except OSError as exc:
-        raise ValueError(f"{path}: not a readable netCDF-4 file ({exc})") from None
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return ds.load()
+        with h5py.File(path, "r") as f:  # every object's header and attributes read here
+            dict(f.attrs)
+            f.visititems(_read_header)
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            return ds.load()
+    except (OSError, KeyError, RuntimeError, ValueError) as exc:
+        # h5py reports a bad superblock, object header, heap or checksum as any of these
+        reason = exc.args[0] if exc.args and isinstance(exc.args[0], str) else str(exc)
+        raise ValueError(f"{path}: not a readable netCDF-4 file ({reason})") from None
+
+
+def _read_header(name, obj):
+    """Read an HDF5 object's attributes (and a dataset's shape and type): a damaged header
+    fails inside h5py's own context, before h5netcdf opens the file."""
+    dict(obj.attrs)
+    if isinstance(obj, h5py.Dataset):
+        obj.shape, obj.dtype  # noqa: B018 (read for their checks)

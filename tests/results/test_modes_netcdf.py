@@ -51,3 +51,23 @@ def test_failed_write_keeps_previous_file(tmp_path, bo105):
         write_dataset(bad, path)
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["modes.nc"]  # no temporary file left
+
+
+def test_a_damaged_file_is_one_kind_of_error_naming_it(tmp_path, bo105):
+    # 64 random bytes at 24 places of the first 4 kB: h5py's KeyError and RuntimeError reached
+    # the caller before, and h5netcdf's half-opened file objects printed "Exception ignored"
+    good = tmp_path / "modes.nc"
+    write_dataset(natural_modes(bo105), good)
+    raw = good.read_bytes()
+    rng = np.random.default_rng(1)
+    for k in range(24):
+        damaged = bytearray(raw)
+        offset = int(rng.integers(0, 4096))
+        damaged[offset : offset + 64] = rng.integers(0, 256, 64, dtype=np.uint8).tobytes()
+        path = tmp_path / f"damaged{k}.nc"
+        path.write_bytes(bytes(damaged))
+        try:
+            read_dataset(path)
+        except ValueError as exc:
+            assert str(exc).startswith(f"{path}: not a ")
+            assert "'" not in str(exc).split("(", 1)[-1][:1]  # h5py's reason, not a repr
