@@ -26,7 +26,7 @@ OSEEN_ALPHA = 1.25643
 def check_core(core, vatistas_n):
     """Validate a core model name and Vatistas exponent; raise :class:`WakeInputError`."""
     if core not in CORE_MODELS:
-        raise WakeInputError(f"core = {core!r} is not one of {CORE_MODELS}")
+        raise WakeInputError(f"core = {core!r} is not one of {', '.join(CORE_MODELS)}")
     check_range("vatistas_n", vatistas_n, 1.0, 16.0)
 
 

@@ -274,7 +274,9 @@ class WakeSettings:
             ("backend", ("taichi", "numpy")),
         ):
             if getattr(self, name) not in allowed:
-                raise WakeInputError(f"{name} = {getattr(self, name)!r} is not one of {allowed}")
+                raise WakeInputError(
+                    f"{name} = {getattr(self, name)!r} is not one of {', '.join(allowed)}"
+                )
         check_core(self.core, self.vatistas_n)
         check_range("core_radius0", self.core_radius0, 0.0, 0.2, low_open=True)
         for name in ("sheet_core_radius", "station_core_radius"):

@@ -88,7 +88,7 @@ def _validate(iterations, perturbation, difference, tolerance, bounds, unit="fra
         raise InputError(f"bounds = {bounds!r}: expected (lo, hi), fractions of K̄") from None
     if not (0.0 <= lo < 1.0 < hi and math.isfinite(hi)):
         raise InputError(
-            f"bounds = {bounds!r}: need 0 <= lo < 1 < hi (fractions of K̄; the baseline K̄ must "
+            f"bounds = {lo:g}, {hi:g}: need 0 <= lo < 1 < hi (fractions of K̄; the baseline K̄ must "
             "be inside, and a stiffness cannot be negative)"
         )
     return lo, hi

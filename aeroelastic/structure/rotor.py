@@ -768,7 +768,7 @@ def rotor_from_dict(data, source="<dict>"):
         value = data.get(key, "")
         if not isinstance(value, str):
             raise RotorConfigError(
-                f"{source}: top-level key {key!r} = {value!r}: expected a string"
+                f"{source}: top-level key {key!r} = {short_repr(value)}: expected a string"
             )
         strings[key] = value
     sections = {}

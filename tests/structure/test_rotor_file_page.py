@@ -1,7 +1,6 @@
 """docs/rotor_file.md holds the key tables generated from the rotor file's declarations, and a
 `[wake]` key table that matches ``WakeSettings``."""
 
-import ast
 import dataclasses
 import re
 import tomllib
@@ -67,8 +66,8 @@ def test_the_wake_key_table_lists_every_setting_with_its_default_and_range():
         elif choices:
             with pytest.raises(WakeInputError, match=f.name) as error:
                 WakeSettings(**{f.name: "bogus"})
-            allowed_by_code = ast.literal_eval(str(error.value).split("is not one of ")[1])
-            assert choices == list(allowed_by_code), f.name
+            allowed_by_code = str(error.value).split("is not one of ")[1].split(", ")
+            assert choices == allowed_by_code, f.name
         elif allowed == "`true`, `false`":
             assert isinstance(f.default, bool) or f.name == "progress", f.name
         else:  # a bound set by another key
