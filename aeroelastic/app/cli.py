@@ -59,13 +59,19 @@ def command(name, help):
     return register
 
 
+def _parsed(text, kind):
+    """``kind(text)`` (int or float), or NaN where ``text`` is not one: every range test of the
+    argparse types below then fails, and the type's own message names what it expects."""
+    try:
+        return kind(text)
+    except ValueError:
+        return math.nan
+
+
 def _positive_int(text):
     """An argparse type: an integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
-    if value < 1:
+    value = _parsed(text, int)
+    if not value >= 1:
         raise argparse.ArgumentTypeError(f"{text!r}: expected an integer >= 1")
     return value
 
@@ -74,10 +80,7 @@ def _integer_up_to(top, shown):
     """An argparse type: an integer in [0, top] (``shown``: how the message writes top)."""
 
     def integer(text):
-        try:
-            value = int(text)
-        except ValueError:
-            value = -1
+        value = _parsed(text, int)
         if not 0 <= value <= top:
             raise argparse.ArgumentTypeError(f"{text!r}: expected an integer in [0, {shown}]")
         return value
@@ -99,10 +102,7 @@ ELEMENTS_RANGE = f"an integer from the rotor's least (2 for bo105) to {MAX_ELEME
 def _element_count(text):
     """An argparse type: an element count in [1, MAX_ELEMENTS]; the rotor's least count is
     checked by :func:`_check_elements` once the rotor is loaded."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = 0
+    value = _parsed(text, int)
     if not 1 <= value <= MAX_ELEMENTS:
         raise argparse.ArgumentTypeError(
             f"{text!r}: expected {ELEMENTS_RANGE} (19 already converge Table 1 to 1.2 %)"
@@ -974,10 +974,7 @@ def _mu_change(text):
 
 def _fraction(text):
     """A relaxation α in (0, 1]."""
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
+    value = _parsed(text, float)
     if not 0.0 < value <= 1.0:
         raise argparse.ArgumentTypeError(f"{text!r}: expected a number in (0, 1]")
     return value
@@ -987,10 +984,7 @@ def _percentage_up_to(top, of=""):
     """An argparse type: a percentage (``of`` what, for the message) in [0, top]."""
 
     def percentage(text):
-        try:
-            value = float(text)
-        except ValueError:
-            value = math.nan
+        value = _parsed(text, float)
         if not 0.0 <= value <= top:
             raise argparse.ArgumentTypeError(f"{text!r}: expected a percentage{of} in [0, {top:g}]")
         return value
