@@ -18,21 +18,18 @@ nodes (a segment that does not continue the previous one starts a new chain afte
 link), so that |P − node| serves two segments; unchained sets use the per-segment kernel. With
 c2 = |r0 × r1|² and L² = |r0|², the Vatistas n = 2 factor is F = 1/√(r_c⁴ L⁴ + c2²).
 
-The square root and the division share one slow unit of the CPU, which bounds a plainly written
-kernel (four such operations per interaction: |r1|, |r2|, √(r_c⁴L⁴ + c2²) and one division);
-replacing them all by multiplications (:func:`_rsqrt`) makes the multipliers the bound instead.
-The Vatistas n = 2 kernels, the wake's production case, balance the two with several points per
-thread: the per-segment kernel takes four, three of them with the roots |r1|, |r2| and the
-inverse root of |r1|²|r2|²(r_c⁴L⁴ + c2²) from multiplications, the fourth with three roots and
-a division; the chain kernel takes three, computes |P − node| once per node, the core root of
-two points by the unit and of the third by multiplications, and one division for all three
-(measured choices: ``benchmarks/README.md``). Where there are few groups of points they split
+The Vatistas n = 2 kernels, the wake's production case, take eight points as the lanes of one
+vector (Taichi's real-matrix mode, :mod:`wake.taichi_runtime`), so that the code is eight wide
+whatever vector width Taichi's LLVM assumes for the host (it took the host for generic x86-64,
+two lanes, on a CPU its LLVM 15 does not know: ``benchmarks/README.md``). They evaluate the
+plain formula: the per-segment kernel three square roots and one division per interaction, the
+chain kernel two (|P − node| once per node). Where there are few groups of points they split
 the segments into blocks as well, so that the threads share the work evenly; the blocks' parts
 are summed in a fixed order, so that a result does not depend on the threads' timing. Both
 reach the NumPy reference to round-off of the largest velocity; the chain kernel's
 r0·r1 = r0·r2 + L² cancels near node j, so within 1e-6 R of a node of a link with a small core
-(r_c = 1e-3 R) a velocity there is good to a few 1e-12 of itself (measured; the kernel before:
-4–9e-12), coreless links being no wake's.
+(r_c = 1e-3 R) a velocity there is good to a few 1e-12 of itself (measured), coreless links
+being no wake's.
 """
 
 import numpy as np
@@ -44,9 +41,9 @@ from wake.taichi_runtime import ensure_taichi
 
 BACKENDS = ("taichi", "numpy")
 MAX_COORDINATE = 1e20
-"""Largest |coordinate| accepted, units of R: the Vatistas n = 2 kernels form products of up to
-the fourteenth power of distances and lengths (the chain kernel's three denominators), which
-stay normal numbers below 1e300 for distances below 1e21 R."""
+"""Largest |coordinate| accepted, units of R: the kernels form products of up to the eighth
+power of distances and lengths (c2² = |r0 × r|⁴ of the Vatistas n = 2 core), which stay normal
+numbers, far below 1e300, for distances below 1e21 R."""
 _TINY = 1e-300  # guards 0/0 of exactly singular configurations; far below any physical value
 _ZERO_LENGTH = 1e-28  # squared length (R²) below which a segment is treated as zero-length
 # Node rows of the structure of arrays: node, r0 to the next node, Γ/4π, core term and L² = |r0|²
@@ -55,14 +52,11 @@ _NX, _R0X, _COEF, _CORE, _LENGTH2 = 0, 3, 6, 7, 8
 _N_ROWS = 9
 # Models of the general kernels (Vatistas n = 2 has its own kernels).
 _MODEL_CODE = {"none": 0, "rankine": 1, "lamb_oseen": 2, "vatistas": 3}
-# 64-bit analogue of the single-precision 0x5F3759DF: this pattern minus half the bits of a
-# double x > 0 is within 3.5 % of 1/√x (measured 3.44 % over 1e-300 … 1e300).
-_RSQRT_SEED = 0x5FE6EB50C7B537A9
-# Added to the denominators that a division serves (three in the chain kernel, one in the
-# segment kernel): the product of three is then at least 1e-300 (a normal number); it changes a
-# denominator only below 1e-84, i.e. for a point within about 1e-28 R of an end of a singular
-# (r_c = 0) segment 1 R long (1e-14 R of one 1e-14 R long, the shortest: _ZERO_LENGTH), within
-# far less with a core.
+# Added to the Vatistas n = 2 kernels' denominator |r1||r2|√(r_c⁴L⁴ + c2²): at an end of a
+# segment (|r| = 0, where the numerator and r0 × r are zero) the velocity is then 0, not 0/0;
+# it changes a denominator only below 1e-84, i.e. for a point within about 1e-28 R of an end of
+# a singular (r_c = 0) segment 1 R long (1e-14 R of one 1e-14 R long, the shortest:
+# _ZERO_LENGTH), within far less with a core.
 _DIVISION_GUARD = 1e-100
 # Work split of the Vatistas n = 2 kernels (_segment_blocks).
 _MIN_TASKS = 1500
@@ -313,40 +307,36 @@ def _segment_kernel(
         out[t, m, 2] = v[2]
 
 
-@ti.func
-def _rsqrt(x: ti.f64) -> ti.f64:
-    """1/√x for 1e-300 ≤ x ≤ 1e300 with multiplications only: the bit seed (error below 3.5 %),
-    then y ← y(1 + h/2 + 3h²/8 + 5h³/16) and y ← y(1 + h/2 + 3h²/8), h = 1 − x y², the series of
-    (1 − h)^(−1/2): the error falls to 7e-6, then to round-off (measured within 3.3 ulp of
-    1/np.sqrt over that range; above it y² underflows)."""
-    y = ti.bit_cast(ti.i64(_RSQRT_SEED) - (ti.bit_cast(x, ti.i64) >> 1), ti.f64)
-    h = 1.0 - x * (y * y)
-    y = y + (y * h) * ((0.5 + 0.375 * h) + (h * h) * 0.3125)
-    h = 1.0 - x * (y * y)
-    return y + (y * h) * (0.5 + 0.375 * h)
+_LANES = 8
+"""Points per SIMD vector of the Vatistas n = 2 kernels: eight float64 lanes fill an AVX-512
+register (two AVX2 registers, where the segment kernel's loop then spills to the stack; four
+lanes measured no faster there within the scatter: benchmarks/README.md), whatever vector
+width Taichi's LLVM assumes for the host."""
+_Lanes = ti.types.vector(_LANES, ti.f64)
 
 
 @ti.func
-def _load_points(pts: ti.template(), t, first, count: ti.template()):
-    """Points ``first`` … ``first + count − 1`` of batch t as rows; past the end the last point
-    is repeated (computed, not stored)."""
-    p = ti.Matrix.zero(ti.f64, count, 3)
-    for i in ti.static(range(count)):
-        m = ti.min(first + i, pts.shape[1] - 1)
-        for k in ti.static(range(3)):
-            p[i, k] = pts[t, m, k]
-    return p
+def _load_lanes(pts: ti.template(), t, first):
+    """Points ``first`` … ``first + 7`` of batch t as three vectors (x, y, z); past the end the
+    last point is repeated (computed, not stored)."""
+    last = pts.shape[1] - 1
+    return (
+        _Lanes([pts[t, ti.min(first + i, last), 0] for i in ti.static(range(_LANES))]),
+        _Lanes([pts[t, ti.min(first + i, last), 1] for i in ti.static(range(_LANES))]),
+        _Lanes([pts[t, ti.min(first + i, last), 2] for i in ti.static(range(_LANES))]),
+    )
 
 
 @ti.func
-def _store_points(out: ti.template(), t, block, first, v: ti.template()):
-    """Rows of v as points ``first`` … of batch t and segment block ``block``, those past the
-    end left out (each block writes its own part: summed in a fixed order afterwards, so that
-    the result does not depend on the threads' timing, as atomic additions would)."""
-    for i in ti.static(range(v.n)):
+def _store_lanes(out: ti.template(), t, block, first, vx, vy, vz):
+    """Lanes of (vx, vy, vz) as points ``first`` … of batch t and segment block ``block``, those
+    past the end left out (each block writes its own part: summed in a fixed order afterwards,
+    so that the result does not depend on the threads' timing, as atomic additions would)."""
+    for i in ti.static(range(_LANES)):
         if first + i < out.shape[2]:
-            for k in ti.static(range(3)):
-                out[t, block, first + i, k] = v[i, k]
+            out[t, block, first + i, 0] = vx[i]
+            out[t, block, first + i, 1] = vy[i]
+            out[t, block, first + i, 2] = vz[i]
 
 
 @ti.kernel
@@ -355,43 +345,37 @@ def _segment_kernel_vatistas2(
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
     out: ti.types.ndarray(dtype=ti.f64, ndim=4),
 ):
-    """Per-segment kernel, Vatistas n = 2, four points per thread. Points 0–2 take two square
-    roots and no division per interaction,
+    """Per-segment kernel, Vatistas n = 2, eight points as the lanes of one vector:
 
-        v = Γ/4π · (r0·r1 |r2| − r0·r2 |r1|) / √(|r1|²|r2|²(r_c⁴L⁴ + c2²)) · r0 × r1,
+        v = Γ/4π · (r0·r1 |r2| − r0·r2 |r1|) / (|r1| |r2| √(r_c⁴L⁴ + c2²) + guard) · r0 × r1,
 
-    the inverse root from multiplications (:func:`_rsqrt`); point 3 takes the third root
-    √(r_c⁴L⁴ + c2²) and a division instead, which moves work from the multipliers to the
-    square-root unit: nine square roots and one division for four interactions."""
+    three square roots and one division per interaction, as the plain formula; the guard makes
+    a point at an end (|r| = 0, r0 × r1 = 0) give zero, not 0 · ∞."""
     n_segments, n_blocks = table.shape[2], out.shape[1]
-    for t, block, quad in ti.ndrange(pts.shape[0], n_blocks, (pts.shape[1] + 3) // 4):
-        p = _load_points(pts, t, 4 * quad, 4)
-        v = ti.Matrix.zero(ti.f64, 4, 3)
+    for t, block, group in ti.ndrange(
+        pts.shape[0], n_blocks, (pts.shape[1] + _LANES - 1) // _LANES
+    ):
+        first = _LANES * group
+        px, py, pz = _load_lanes(pts, t, first)
+        vx, vy, vz = _Lanes(0.0), _Lanes(0.0), _Lanes(0.0)
         for j in range(block * n_segments // n_blocks, (block + 1) * n_segments // n_blocks):
-            start = ti.Vector([table[t, 0, j], table[t, 1, j], table[t, 2, j]])
-            r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
-            coef, core_term = table[t, 6, j], table[t, 7, j]
-            s = ti.Vector.zero(ti.f64, 4)
-            cross = ti.Matrix.zero(ti.f64, 4, 3)
-            for i in ti.static(range(4)):
-                r1 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]]) - start
-                r2 = r1 - r0
-                c = r0.cross(r1)
-                c2 = c.dot(c)
-                r1_sq, r2_sq = r1.dot(r1), r2.dot(r2)
-                dist1, dist2 = ti.sqrt(r1_sq), ti.sqrt(r2_sq)
-                bracket = r0.dot(r1) * dist2 - r0.dot(r2) * dist1
-                if ti.static(i < 3):
-                    # + _TINY: a point at an end (|r| = 0, bracket = 0) gives 0, not 0 · ∞
-                    s[i] = coef * bracket * _rsqrt(r1_sq * r2_sq * (core_term + c2 * c2) + _TINY)
-                else:
-                    den = dist1 * dist2 * ti.sqrt(core_term + c2 * c2) + _DIVISION_GUARD
-                    s[i] = coef * bracket / den
-                for k in ti.static(range(3)):
-                    cross[i, k] = c[k]
-            for i, k in ti.static(ti.ndrange(4, 3)):
-                v[i, k] += s[i] * cross[i, k]
-        _store_points(out, t, block, 4 * quad, v)
+            r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
+            r1x, r1y, r1z = px - table[t, 0, j], py - table[t, 1, j], pz - table[t, 2, j]
+            r2x, r2y, r2z = r1x - r0x, r1y - r0y, r1z - r0z
+            cx = r0y * r1z - r0z * r1y
+            cy = r0z * r1x - r0x * r1z
+            cz = r0x * r1y - r0y * r1x
+            c2 = cx * cx + cy * cy + cz * cz
+            dist1 = ti.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+            dist2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+            r0_r1 = r0x * r1x + r0y * r1y + r0z * r1z
+            bracket = r0_r1 * dist2 - (r0x * r2x + r0y * r2y + r0z * r2z) * dist1
+            den = dist1 * dist2 * ti.sqrt(table[t, 7, j] + c2 * c2) + _DIVISION_GUARD
+            s = table[t, 6, j] * bracket / den
+            vx += s * cx
+            vy += s * cy
+            vz += s * cz
+        _store_lanes(out, t, block, first, vx, vy, vz)
 
 
 @ti.kernel
@@ -400,72 +384,52 @@ def _chain_kernel_vatistas2(
     table: ti.types.ndarray(dtype=ti.f64, ndim=3),
     out: ti.types.ndarray(dtype=ti.f64, ndim=4),
 ):
-    """Chain kernel, Vatistas n = 2, three points per thread. Link j joins node j to node j + 1;
-    only r2 = P − node_(j+1) is formed (r0 × r1 = r0 × r2, r0·r1 = r0·r2 + L²) and |P − node|
-    is carried to the next link. With g = √(r_c⁴L⁴ + c2²), the denominators d_i = |r1||r2|g_i
-    of points 0 and 1 and e = |r1||r2| of point 2 share one division, 1/d0 = d1 e/(d0 d1 e) etc.,
-    and point 2 takes 1/g from multiplications (:func:`_rsqrt`): five square roots and one
-    division for three interactions, which balances the square-root unit against the others.
-    At node j (r1 = 0) r2 = −r0 exactly, so r0 × r2 = 0 exactly (its products commute; Taichi
-    1.7 contracts none into a fused multiply–add) and the link adds exactly nothing, as the
-    reference's r1/|r1| := 0 gives; the chained test's points on the nodes check it (a fused
-    multiply–add would leave r0 × r2 a few ulps from zero over the guarded denominator and fail
-    it by many orders: checked by injecting such an error). Zeroing the numerator at |r1| = 0
-    instead costs 4 % of the kernel's rate (measured, one core, N = 1e4)."""
+    """Chain kernel, Vatistas n = 2, eight points as the lanes of one vector. Link j joins node
+    j to node j + 1; only r2 = P − node_(j+1) is formed (r0 × r1 = r0 × r2, r0·r1 = r0·r2 +
+    L²) and |P − node| is carried to the next link: two square roots and one division per
+    interaction. At node j (r1 = 0) r2 = −r0 exactly, and the link must add exactly nothing,
+    as the reference's r1/|r1| := 0 gives (the guard alone is left in the denominator): r0 × r2
+    and the bracket are zero in exact arithmetic, and the chained test's points on the nodes
+    check that the compiled kernel gives zero too (LLVM fuses some of its products into
+    multiply–adds on AVX2 machines; there too it held, 300 random links, 24 Dec 2026)."""
     n_links, n_blocks = table.shape[2] - 1, out.shape[1]
-    for t, block, triple in ti.ndrange(pts.shape[0], n_blocks, (pts.shape[1] + 2) // 3):
-        p = _load_points(pts, t, 3 * triple, 3)
-        v = ti.Matrix.zero(ti.f64, 3, 3)
-        first, last = block * n_links // n_blocks, (block + 1) * n_links // n_blocks
-        dist1 = ti.Vector([0.0, 0.0, 0.0])
-        for i in ti.static(range(3)):
-            r1 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]])
-            r1 -= ti.Vector([table[t, 0, first], table[t, 1, first], table[t, 2, first]])
-            dist1[i] = ti.sqrt(r1.dot(r1))
-        for j in range(first, last):
-            node = ti.Vector([table[t, 0, j + 1], table[t, 1, j + 1], table[t, 2, j + 1]])
-            r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
-            coef, core_term, length2 = table[t, 6, j], table[t, 7, j], table[t, 8, j]
-            num = ti.Vector([0.0, 0.0, 0.0])
-            den = ti.Vector([0.0, 0.0, 0.0])
-            root2 = 0.0  # 1/g of point 2
-            cross = ti.Matrix.zero(ti.f64, 3, 3)
-            for i in ti.static(range(3)):
-                r2 = ti.Vector([p[i, 0], p[i, 1], p[i, 2]]) - node
-                c = r0.cross(r2)
-                c2 = c.dot(c)
-                dist2 = ti.sqrt(r2.dot(r2))  # shared with the next link
-                r0_r2 = r0.dot(r2)
-                num[i] = coef * ((r0_r2 + length2) * dist2 - r0_r2 * dist1[i])
-                if ti.static(i < 2):
-                    den[i] = dist1[i] * dist2 * ti.sqrt(core_term + c2 * c2) + _DIVISION_GUARD
-                else:
-                    den[i] = dist1[i] * dist2 + _DIVISION_GUARD
-                    # + _TINY: on the line of a singular (r_c = 0) vortex, where r0 × r2 = 0
-                    root2 = _rsqrt(core_term + c2 * c2 + _TINY)
-                for k in ti.static(range(3)):
-                    cross[i, k] = c[k]
-                dist1[i] = dist2
-            den01 = den[0] * den[1]
-            inv = 1.0 / (den01 * den[2])
-            s = ti.Vector(
-                [
-                    num[0] * (den[1] * den[2] * inv),
-                    num[1] * (den[0] * den[2] * inv),
-                    (num[2] * root2) * (den01 * inv),
-                ]
-            )
-            for i, k in ti.static(ti.ndrange(3, 3)):
-                v[i, k] += s[i] * cross[i, k]
-        _store_points(out, t, block, 3 * triple, v)
+    for t, block, group in ti.ndrange(
+        pts.shape[0], n_blocks, (pts.shape[1] + _LANES - 1) // _LANES
+    ):
+        first = _LANES * group
+        px, py, pz = _load_lanes(pts, t, first)
+        vx, vy, vz = _Lanes(0.0), _Lanes(0.0), _Lanes(0.0)
+        start, stop = block * n_links // n_blocks, (block + 1) * n_links // n_blocks
+        r1x, r1y, r1z = px - table[t, 0, start], py - table[t, 1, start], pz - table[t, 2, start]
+        dist1 = ti.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+        for j in range(start, stop):
+            r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
+            r2x = px - table[t, 0, j + 1]
+            r2y = py - table[t, 1, j + 1]
+            r2z = pz - table[t, 2, j + 1]
+            cx = r0y * r2z - r0z * r2y
+            cy = r0z * r2x - r0x * r2z
+            cz = r0x * r2y - r0y * r2x
+            c2 = cx * cx + cy * cy + cz * cz
+            dist2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)  # shared with the next link
+            r0_r2 = r0x * r2x + r0y * r2y + r0z * r2z
+            bracket = (r0_r2 + table[t, 8, j]) * dist2 - r0_r2 * dist1
+            den = dist1 * dist2 * ti.sqrt(table[t, 7, j] + c2 * c2) + _DIVISION_GUARD
+            s = table[t, 6, j] * bracket / den
+            vx += s * cx
+            vy += s * cy
+            vz += s * cz
+            dist1 = dist2
+        _store_lanes(out, t, block, first, vx, vy, vz)
 
 
 def _segment_blocks(n_groups):
     """Blocks the segments of the Vatistas n = 2 kernels are split into: enough tasks per batch
     (groups of points × blocks, at least :data:`_MIN_TASKS`) for the threads to share the work
-    evenly. Measured (M = N = 3e3, two threads): 750 groups of four points scale from one
-    thread to two by only 1.48; split in two, the segment kernel runs 883–896 M/s against
-    653; at 3e4 the split changes nothing (benchmarks/README.md)."""
+    evenly. Measured with the scalar kernels before the eight lanes (M = N = 3e3, two threads):
+    750 groups of four points scaled from one thread to two by only 1.48; split in two, the
+    segment kernel ran 883–896 M/s against 653; at 3e4 the split changed nothing
+    (benchmarks/README.md). At 3e3 the eight lanes leave 375 groups: four blocks."""
     return max(1, min(_MAX_BLOCKS, -(-_MIN_TASKS // max(n_groups, 1))))
 
 
@@ -501,11 +465,9 @@ def prepared_launch(pts, a, b, g, rc, core, vatistas_n):
     else:
         table = segment_table(a, b, g, rc, core, vatistas_n)
     if core == "vatistas" and vatistas_n == 2.0:
-        kernel, per_group = (
-            (_chain_kernel_vatistas2, 3) if chained else (_segment_kernel_vatistas2, 4)
-        )
+        kernel = _chain_kernel_vatistas2 if chained else _segment_kernel_vatistas2
         # from one batch's groups: a batch's result does not depend on the others in the call
-        blocks = _segment_blocks(-(-pts.shape[1] // per_group))
+        blocks = _segment_blocks(-(-pts.shape[1] // _LANES))
         parts = np.empty((pts.shape[0], blocks, *pts.shape[1:]))
 
         def launch():

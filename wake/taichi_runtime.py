@@ -46,6 +46,11 @@ def ensure_taichi():
                     default_fp=ti.f64,
                     default_ip=ti.i32,
                     offline_cache=True,
+                    # vectors stay LLVM vectors: the Biot–Savart kernels' eight lanes
+                    real_matrix_scalarize=False,
+                    # threads take tasks 32 at a time (not 512 or more): the kernels' few
+                    # heavy tasks shared evenly
+                    cpu_block_dim_adaptive=False,
                     log_level=level,
                     **({"cpu_max_num_threads": threads} if threads else {}),
                 )

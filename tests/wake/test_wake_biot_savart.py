@@ -6,21 +6,10 @@ import sys
 
 import numpy as np
 import pytest
-import taichi as ti
 
-from wake.biot_savart import MAX_COORDINATE, _rsqrt, chain_table, induced_velocity
+from wake.biot_savart import _LANES, MAX_COORDINATE, chain_table, induced_velocity
 from wake.core import CORE_MODELS, LAMB_OSEEN_BETA, core_factor, squire_core_radius
 from wake.errors import WakeInputError
-from wake.taichi_runtime import ensure_taichi
-
-
-@ti.kernel
-def _rsqrt_kernel(
-    x: ti.types.ndarray(dtype=ti.f64, ndim=1), y: ti.types.ndarray(dtype=ti.f64, ndim=1)
-):
-    for i in x:
-        y[i] = _rsqrt(x[i])
-
 
 CASES = [(c, 2.0) for c in CORE_MODELS] + [("vatistas", 1.0), ("vatistas", 3.5)]
 
@@ -261,18 +250,6 @@ def test_chained_filaments_match_reference_and_are_detected(core, n):
     assert _rel_diff(v_ti, v_np) <= 1e-12
 
 
-def test_multiply_only_inverse_root_is_exact_to_round_off():
-    # The per-segment Vatistas n = 2 kernel takes 1/√x from _rsqrt (bit seed and two series
-    # corrections) over the range its argument can take: within 4 ulp of NumPy's correctly
-    # rounded 1/np.sqrt (measured 3.3 ulp; one correction fewer would leave up to 7e-6).
-    rng = np.random.default_rng(9)
-    x = np.concatenate([np.geomspace(1e-300, 1e300, 20_001), rng.uniform(1.0, 4.0, 20_000)])
-    y = np.empty_like(x)
-    ensure_taichi()
-    _rsqrt_kernel(x, y)
-    assert np.abs(y * np.sqrt(x) - 1).max() <= 4 * np.finfo(float).eps
-
-
 def _chain_or_random_segments(rng, chained):
     """29 segments: one chained filament (a random walk of 30 nodes) or random ones."""
     if chained:
@@ -284,14 +261,14 @@ def _chain_or_random_segments(rng, chained):
 
 @pytest.mark.parametrize("chained", [False, True])
 def test_point_counts_that_do_not_fill_the_last_group(chained):
-    # The Vatistas n = 2 kernels take points in fours (segments) or threes (chains); a last
-    # group that is not full repeats its last point and must write nothing more. Every count
-    # from 1 to 7 (every remainder of both) against the reference.
+    # The Vatistas n = 2 kernels take points in groups of eight (the lanes of one vector); a
+    # last group that is not full repeats its last point and must write nothing more. Every
+    # count from 1 to 17 (every remainder, and two groups and one point) against the reference.
     rng = np.random.default_rng(10)
     start, end = _chain_or_random_segments(rng, chained)
     gamma = rng.normal(size=29)
-    points = rng.normal(size=(7, 3))
-    for m in range(1, 8):
+    points = rng.normal(size=(2 * _LANES + 1, 3))
+    for m in range(1, 2 * _LANES + 2):
         v_ti = induced_velocity(points[:m], start, end, gamma, 0.05)
         v_np = induced_velocity(points[:m], start, end, gamma, 0.05, backend="numpy")
         assert v_ti.shape == (m, 3)
@@ -315,10 +292,10 @@ def test_segments_split_into_blocks_add_up_to_the_whole(chained, min_tasks, monk
         start, end = np.stack([start, end[::-1]]), np.stack([end, start[::-1]])
     else:
         start, end = np.stack([start, start[::-1]]), np.stack([end, end[::-1]])
-    points = rng.normal(size=(2, 25, 3))  # two batches, partial last groups of 3 and 4
-    groups = 9 if chained else 7  # per batch
+    points = rng.normal(size=(2, 25, 3))  # two batches, a partial last group of one point
+    groups = 4  # per batch
     blocks = biot_savart._segment_blocks(groups)
-    assert blocks == {1: 1, 40: 5 if chained else 6, 10_000: biot_savart._MAX_BLOCKS}[min_tasks]
+    assert blocks == {1: 1, 40: 8, 10_000: biot_savart._MAX_BLOCKS}[min_tasks]
     v_ti = induced_velocity(points, start, end, gamma, 0.05)
     v_np = induced_velocity(points, start, end, gamma, 0.05, backend="numpy")
     assert _rel_diff(v_ti, v_np) <= 1e-12
