@@ -41,9 +41,9 @@ from wake.taichi_runtime import ensure_taichi
 
 BACKENDS = ("taichi", "numpy")
 MAX_COORDINATE = 1e20
-"""Largest |coordinate| accepted, units of R: the kernels form products of up to the eighth
-power of distances and lengths (c2² = |r0 × r|⁴ of the Vatistas n = 2 core), which stay normal
-numbers, far below 1e300, for distances below 1e21 R."""
+"""Largest |coordinate| accepted, units of R: the Vatistas n = 2 kernels, the wake's, form
+products of up to the eighth power of distances and lengths (c2² = |r0 × r|⁴), which stay
+normal numbers, far below 1e300, for distances below 1e21 R."""
 _TINY = 1e-300  # guards 0/0 of exactly singular configurations; far below any physical value
 _ZERO_LENGTH = 1e-28  # squared length (R²) below which a segment is treated as zero-length
 # Node rows of the structure of arrays: node, r0 to the next node, Γ/4π, core term and L² = |r0|²
@@ -239,22 +239,19 @@ def _factor(c2: ti.f64, core_term: ti.f64, model: ti.template(), n: ti.f64) -> t
 
 @ti.func
 def _induced(
-    r0: ti.template(),
-    r1: ti.template(),
-    r2: ti.template(),
-    inv1,
-    inv2,
-    coef,
-    core_term,
-    model: ti.template(),
-    n,
+    r0x, r0y, r0z, r1x, r1y, r1z, r0_r2, inv1, inv2, coef, core_term, model: ti.template(), n
 ):
-    """Velocity of one segment r0 = end − start at a point with r1, r2 from its ends, and the
-    inverse lengths of r1, r2: coef·(r0·r1/|r1| − r0·r2/|r2|)·core factor·(r1 × r2), where
-    r1 × r2 = r0 × r1."""
-    cross = r0.cross(r1)
-    bracket = r0.dot(r1) * inv1 - r0.dot(r2) * inv2
-    return coef * bracket * _factor(cross.dot(cross), core_term, model, n) * cross
+    """Velocity of one segment r0 = end − start at a point with r1 from its start, r0·r2 (r2
+    from its end) and the inverse lengths of r1, r2: coef·(r0·r1/|r1| − r0·r2/|r2|)·core
+    factor·(r1 × r2), where r1 × r2 = r0 × r1. Scalar components, not ti.Vector: in Taichi's
+    real-matrix mode (:mod:`wake.taichi_runtime`) three-vectors become LLVM vectors of three,
+    which ran these kernels up to three times slower (measured, benchmarks/README.md)."""
+    cx = r0y * r1z - r0z * r1y
+    cy = r0z * r1x - r0x * r1z
+    cz = r0x * r1y - r0y * r1x
+    bracket = (r0x * r1x + r0y * r1y + r0z * r1z) * inv1 - r0_r2 * inv2
+    s = coef * bracket * _factor(cx * cx + cy * cy + cz * cz, core_term, model, n)
+    return s * cx, s * cy, s * cz
 
 
 @ti.kernel
@@ -266,22 +263,28 @@ def _chain_kernel(
     n: ti.f64,
 ):
     for t, m in ti.ndrange(pts.shape[0], pts.shape[1]):
-        p = ti.Vector([pts[t, m, 0], pts[t, m, 1], pts[t, m, 2]])
-        v = ti.Vector([0.0, 0.0, 0.0])
-        r1 = p - ti.Vector([table[t, 0, 0], table[t, 1, 0], table[t, 2, 0]])
-        inv1 = ti.rsqrt(ti.max(r1.dot(r1), _TINY))
+        px, py, pz = pts[t, m, 0], pts[t, m, 1], pts[t, m, 2]
+        vx, vy, vz = 0.0, 0.0, 0.0
+        r1x, r1y, r1z = px - table[t, 0, 0], py - table[t, 1, 0], pz - table[t, 2, 0]
+        inv1 = ti.rsqrt(ti.max(r1x * r1x + r1y * r1y + r1z * r1z, _TINY))
         for j in range(table.shape[2] - 1):
-            r2 = p - ti.Vector([table[t, 0, j + 1], table[t, 1, j + 1], table[t, 2, j + 1]])
-            inv2 = ti.rsqrt(ti.max(r2.dot(r2), _TINY))  # shared with the next segment
+            r2x = px - table[t, 0, j + 1]
+            r2y = py - table[t, 1, j + 1]
+            r2z = pz - table[t, 2, j + 1]
+            inv2 = ti.rsqrt(ti.max(r2x * r2x + r2y * r2y + r2z * r2z, _TINY))  # next link's too
             coef = table[t, 6, j]
             if coef != 0.0:
-                r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
-                v += _induced(r0, r1, r2, inv1, inv2, coef, table[t, 7, j], model, n)
-            r1 = r2
+                r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
+                r0_r2 = r0x * r2x + r0y * r2y + r0z * r2z
+                dx, dy, dz = _induced(
+                    r0x, r0y, r0z, r1x, r1y, r1z, r0_r2, inv1, inv2, coef, table[t, 7, j], model, n
+                )
+                vx, vy, vz = vx + dx, vy + dy, vz + dz
+            r1x, r1y, r1z = r2x, r2y, r2z
             inv1 = inv2
-        out[t, m, 0] = v[0]
-        out[t, m, 1] = v[1]
-        out[t, m, 2] = v[2]
+        out[t, m, 0] = vx
+        out[t, m, 1] = vy
+        out[t, m, 2] = vz
 
 
 @ti.kernel
@@ -293,18 +296,34 @@ def _segment_kernel(
     n: ti.f64,
 ):
     for t, m in ti.ndrange(pts.shape[0], pts.shape[1]):
-        p = ti.Vector([pts[t, m, 0], pts[t, m, 1], pts[t, m, 2]])
-        v = ti.Vector([0.0, 0.0, 0.0])
+        px, py, pz = pts[t, m, 0], pts[t, m, 1], pts[t, m, 2]
+        vx, vy, vz = 0.0, 0.0, 0.0
         for j in range(table.shape[2]):
-            r0 = ti.Vector([table[t, 3, j], table[t, 4, j], table[t, 5, j]])
-            r1 = p - ti.Vector([table[t, 0, j], table[t, 1, j], table[t, 2, j]])
-            r2 = r1 - r0
-            inv1 = ti.rsqrt(ti.max(r1.dot(r1), _TINY))
-            inv2 = ti.rsqrt(ti.max(r2.dot(r2), _TINY))
-            v += _induced(r0, r1, r2, inv1, inv2, table[t, 6, j], table[t, 7, j], model, n)
-        out[t, m, 0] = v[0]
-        out[t, m, 1] = v[1]
-        out[t, m, 2] = v[2]
+            r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
+            r1x, r1y, r1z = px - table[t, 0, j], py - table[t, 1, j], pz - table[t, 2, j]
+            r2x, r2y, r2z = r1x - r0x, r1y - r0y, r1z - r0z
+            inv1 = ti.rsqrt(ti.max(r1x * r1x + r1y * r1y + r1z * r1z, _TINY))
+            inv2 = ti.rsqrt(ti.max(r2x * r2x + r2y * r2y + r2z * r2z, _TINY))
+            r0_r2 = r0x * r2x + r0y * r2y + r0z * r2z
+            dx, dy, dz = _induced(
+                r0x,
+                r0y,
+                r0z,
+                r1x,
+                r1y,
+                r1z,
+                r0_r2,
+                inv1,
+                inv2,
+                table[t, 6, j],
+                table[t, 7, j],
+                model,
+                n,
+            )
+            vx, vy, vz = vx + dx, vy + dy, vz + dz
+        out[t, m, 0] = vx
+        out[t, m, 1] = vy
+        out[t, m, 2] = vz
 
 
 _LANES = 8
