@@ -238,6 +238,18 @@ def _factor(c2: ti.f64, core_term: ti.f64, model: ti.template(), n: ti.f64) -> t
 
 
 @ti.func
+def _dot(ax, ay, az, bx, by, bz):
+    """a·b of vectors given by components (scalars, or _Lanes of eight points)."""
+    return ax * bx + ay * by + az * bz
+
+
+@ti.func
+def _cross(ax, ay, az, bx, by, bz):
+    """a × b of vectors given by components (scalars, or _Lanes of eight points)."""
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@ti.func
 def _induced(
     r0x, r0y, r0z, r1x, r1y, r1z, r0_r2, inv1, inv2, coef, core_term, model: ti.template(), n
 ):
@@ -246,11 +258,9 @@ def _induced(
     factor·(r1 × r2), where r1 × r2 = r0 × r1. Scalar components, not ti.Vector: in Taichi's
     real-matrix mode (:mod:`wake.taichi_runtime`) three-vectors become LLVM vectors of three,
     which ran these kernels up to three times slower (measured, benchmarks/README.md)."""
-    cx = r0y * r1z - r0z * r1y
-    cy = r0z * r1x - r0x * r1z
-    cz = r0x * r1y - r0y * r1x
-    bracket = (r0x * r1x + r0y * r1y + r0z * r1z) * inv1 - r0_r2 * inv2
-    s = coef * bracket * _factor(cx * cx + cy * cy + cz * cz, core_term, model, n)
+    cx, cy, cz = _cross(r0x, r0y, r0z, r1x, r1y, r1z)
+    bracket = _dot(r0x, r0y, r0z, r1x, r1y, r1z) * inv1 - r0_r2 * inv2
+    s = coef * bracket * _factor(_dot(cx, cy, cz, cx, cy, cz), core_term, model, n)
     return s * cx, s * cy, s * cz
 
 
@@ -266,16 +276,16 @@ def _chain_kernel(
         px, py, pz = pts[t, m, 0], pts[t, m, 1], pts[t, m, 2]
         vx, vy, vz = 0.0, 0.0, 0.0
         r1x, r1y, r1z = px - table[t, 0, 0], py - table[t, 1, 0], pz - table[t, 2, 0]
-        inv1 = ti.rsqrt(ti.max(r1x * r1x + r1y * r1y + r1z * r1z, _TINY))
+        inv1 = ti.rsqrt(ti.max(_dot(r1x, r1y, r1z, r1x, r1y, r1z), _TINY))
         for j in range(table.shape[2] - 1):
             r2x = px - table[t, 0, j + 1]
             r2y = py - table[t, 1, j + 1]
             r2z = pz - table[t, 2, j + 1]
-            inv2 = ti.rsqrt(ti.max(r2x * r2x + r2y * r2y + r2z * r2z, _TINY))  # next link's too
+            inv2 = ti.rsqrt(ti.max(_dot(r2x, r2y, r2z, r2x, r2y, r2z), _TINY))  # next link's too
             coef = table[t, 6, j]
             if coef != 0.0:
                 r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
-                r0_r2 = r0x * r2x + r0y * r2y + r0z * r2z
+                r0_r2 = _dot(r0x, r0y, r0z, r2x, r2y, r2z)
                 dx, dy, dz = _induced(
                     r0x, r0y, r0z, r1x, r1y, r1z, r0_r2, inv1, inv2, coef, table[t, 7, j], model, n
                 )
@@ -302,23 +312,12 @@ def _segment_kernel(
             r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
             r1x, r1y, r1z = px - table[t, 0, j], py - table[t, 1, j], pz - table[t, 2, j]
             r2x, r2y, r2z = r1x - r0x, r1y - r0y, r1z - r0z
-            inv1 = ti.rsqrt(ti.max(r1x * r1x + r1y * r1y + r1z * r1z, _TINY))
-            inv2 = ti.rsqrt(ti.max(r2x * r2x + r2y * r2y + r2z * r2z, _TINY))
-            r0_r2 = r0x * r2x + r0y * r2y + r0z * r2z
+            inv1 = ti.rsqrt(ti.max(_dot(r1x, r1y, r1z, r1x, r1y, r1z), _TINY))
+            inv2 = ti.rsqrt(ti.max(_dot(r2x, r2y, r2z, r2x, r2y, r2z), _TINY))
+            r0_r2 = _dot(r0x, r0y, r0z, r2x, r2y, r2z)
+            coef, core_term = table[t, 6, j], table[t, 7, j]
             dx, dy, dz = _induced(
-                r0x,
-                r0y,
-                r0z,
-                r1x,
-                r1y,
-                r1z,
-                r0_r2,
-                inv1,
-                inv2,
-                table[t, 6, j],
-                table[t, 7, j],
-                model,
-                n,
+                r0x, r0y, r0z, r1x, r1y, r1z, r0_r2, inv1, inv2, coef, core_term, model, n
             )
             vx, vy, vz = vx + dx, vy + dy, vz + dz
         out[t, m, 0] = vx
@@ -381,14 +380,14 @@ def _segment_kernel_vatistas2(
             r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
             r1x, r1y, r1z = px - table[t, 0, j], py - table[t, 1, j], pz - table[t, 2, j]
             r2x, r2y, r2z = r1x - r0x, r1y - r0y, r1z - r0z
-            cx = r0y * r1z - r0z * r1y
-            cy = r0z * r1x - r0x * r1z
-            cz = r0x * r1y - r0y * r1x
-            c2 = cx * cx + cy * cy + cz * cz
-            dist1 = ti.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-            dist2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-            r0_r1 = r0x * r1x + r0y * r1y + r0z * r1z
-            bracket = r0_r1 * dist2 - (r0x * r2x + r0y * r2y + r0z * r2z) * dist1
+            cx, cy, cz = _cross(r0x, r0y, r0z, r1x, r1y, r1z)
+            c2 = _dot(cx, cy, cz, cx, cy, cz)
+            dist1 = ti.sqrt(_dot(r1x, r1y, r1z, r1x, r1y, r1z))
+            dist2 = ti.sqrt(_dot(r2x, r2y, r2z, r2x, r2y, r2z))
+            bracket = (
+                _dot(r0x, r0y, r0z, r1x, r1y, r1z) * dist2
+                - _dot(r0x, r0y, r0z, r2x, r2y, r2z) * dist1
+            )
             den = dist1 * dist2 * ti.sqrt(table[t, 7, j] + c2 * c2) + _DIVISION_GUARD
             s = table[t, 6, j] * bracket / den
             vx += s * cx
@@ -420,18 +419,16 @@ def _chain_kernel_vatistas2(
         vx, vy, vz = _Lanes(0.0), _Lanes(0.0), _Lanes(0.0)
         start, stop = block * n_links // n_blocks, (block + 1) * n_links // n_blocks
         r1x, r1y, r1z = px - table[t, 0, start], py - table[t, 1, start], pz - table[t, 2, start]
-        dist1 = ti.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+        dist1 = ti.sqrt(_dot(r1x, r1y, r1z, r1x, r1y, r1z))
         for j in range(start, stop):
             r0x, r0y, r0z = table[t, 3, j], table[t, 4, j], table[t, 5, j]
             r2x = px - table[t, 0, j + 1]
             r2y = py - table[t, 1, j + 1]
             r2z = pz - table[t, 2, j + 1]
-            cx = r0y * r2z - r0z * r2y
-            cy = r0z * r2x - r0x * r2z
-            cz = r0x * r2y - r0y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            dist2 = ti.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)  # shared with the next link
-            r0_r2 = r0x * r2x + r0y * r2y + r0z * r2z
+            cx, cy, cz = _cross(r0x, r0y, r0z, r2x, r2y, r2z)
+            c2 = _dot(cx, cy, cz, cx, cy, cz)
+            dist2 = ti.sqrt(_dot(r2x, r2y, r2z, r2x, r2y, r2z))  # shared with the next link
+            r0_r2 = _dot(r0x, r0y, r0z, r2x, r2y, r2z)
             bracket = (r0_r2 + table[t, 8, j]) * dist2 - r0_r2 * dist1
             den = dist1 * dist2 * ti.sqrt(table[t, 7, j] + c2 * c2) + _DIVISION_GUARD
             s = table[t, 6, j] * bracket / den
